@@ -1,0 +1,223 @@
+//! The parametric pan motions behind the recordings shipped in `recordings/`.
+//!
+//! World frame y up; the pan floor centre rests at (0, 0.15, 0) m. A tilt θ rotates the pan about
+//! the world z axis by −θ, so a positive tilt lowers the pan's +x side. Every tilt and translation
+//! ramp is eased (zero velocity at its ends) so the pan's acceleration stays finite.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use chahan::math::{Quat, Vec3};
+use chahan::pose::PanPose;
+use chahan::recording::Recording;
+
+/// Sampling rate of the shipped recordings, Hz.
+pub const HZ: f64 = 120.0;
+/// Where the pan floor centre rests, world m.
+pub const REST_POSITION_M: Vec3 = Vec3::new(0.0, 0.15, 0.0);
+
+/// The shipped recordings as (file name, recording).
+pub fn shipped() -> Vec<(&'static str, Recording)> {
+    vec![
+        ("slide-wall-to-wall.jsonl", slide_wall_to_wall()),
+        ("tilt-to-spill.jsonl", tilt_to_spill()),
+        ("shake.jsonl", shake()),
+        ("tip-out.jsonl", tip_out()),
+    ]
+}
+
+/// Writes every shipped recording into `dir` (created if missing); returns the paths written.
+pub fn write_all(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    shipped()
+        .into_iter()
+        .map(|(name, recording)| {
+            let path = dir.join(name);
+            std::fs::write(&path, recording.to_jsonl())?;
+            Ok(path)
+        })
+        .collect()
+}
+
+/// Rest, +25° for 3 s, through level to −25° for 3 s, back to level: the rice crosses the pan.
+fn slide_wall_to_wall() -> Recording {
+    let keys = [(0.0, 0.0), (1.0, 0.0), (2.0, 25.0), (5.0, 25.0), (7.0, -25.0), (10.0, -25.0), (11.0, 0.0), (12.0, 0.0)];
+    Recording::from_fn(
+        "Rest 1 s; tilt to +25° (pan +x side down) over 1 s; hold 3 s; tilt through level to -25° over 2 s; hold 3 s; back to level over 1 s; hold 1 s.",
+        HZ,
+        12.0,
+        |t| tilted(REST_POSITION_M, eased_keys(t, &keys)),
+    )
+}
+
+/// Rest 1 s, then a slow tilt from 0 to 60° in 12 s (5°/s on average), held 4 s.
+fn tilt_to_spill() -> Recording {
+    Recording::from_fn(
+        "Rest 1 s; tilt slowly from 0 to 60° (pan +x side down) in 12 s, about 5°/s with eased ends; hold 4 s.",
+        HZ,
+        17.0,
+        // A near-constant rate makes the spill angle easy to read off; 1 s eased ends keep it smooth.
+        |t| tilted(REST_POSITION_M, 60.0 * eased_linear((t - 1.0) / 12.0, 1.0 / 12.0)),
+    )
+}
+
+/// Rest 1 s, 6 s of 3 Hz shaking along world x with 3 cm amplitude (0.5 s ramps), rest 1 s.
+fn shake() -> Recording {
+    const AMPLITUDE_M: f64 = 0.03;
+    const FREQUENCY_HZ: f64 = 3.0;
+    Recording::from_fn(
+        "Rest 1 s; shake along world x, amplitude 3 cm at 3 Hz for 6 s with 0.5 s amplitude ramps in and out; rest 1 s.",
+        HZ,
+        8.0,
+        |t| {
+            let envelope = eased_keys(t, &[(1.0, 0.0), (1.5, 1.0), (6.5, 1.0), (7.0, 0.0)]);
+            let x = AMPLITUDE_M * envelope * (2.0 * PI * FREQUENCY_HZ * (t - 1.0)).sin();
+            PanPose::new(REST_POSITION_M + Vec3::new(x, 0.0, 0.0), Quat::IDENTITY)
+        },
+    )
+}
+
+/// Rest 1 s, move over the plate in 2 s, tip to 120° in 2.5 s, hold 2 s, level again in 1.5 s.
+fn tip_out() -> Recording {
+    let over_plate = Vec3::new(0.28, 0.22, 0.0);
+    Recording::from_fn(
+        "Rest 1 s; move the pan over the plate (x 0 -> 0.28 m, y 0.15 -> 0.22 m) in 2 s; tip to 120° (pan +x side down) over 2.5 s; hold 2 s; back to level over 1.5 s.",
+        HZ,
+        9.0,
+        |t| {
+            let s = eased_keys(t, &[(1.0, 0.0), (3.0, 1.0)]);
+            let position = REST_POSITION_M + (over_plate - REST_POSITION_M) * s;
+            tilted(position, eased_keys(t, &[(3.0, 0.0), (5.5, 120.0), (7.5, 120.0), (9.0, 0.0)]))
+        },
+    )
+}
+
+/// The pan at `position_m` tilted by `tilt_deg` (positive lowers its +x side).
+fn tilted(position_m: Vec3, tilt_deg: f64) -> PanPose {
+    // Rotation by −tilt about world z, built directly so that level poses carry no −0 in the files.
+    let half = 0.0 - 0.5 * tilt_deg.to_radians();
+    PanPose::new(position_m, Quat { x: 0.0, y: 0.0, z: half.sin(), w: half.cos() })
+}
+
+/// 3u² − 2u³ on u clamped to [0, 1]: zero slope at both ends.
+fn smoothstep(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
+}
+
+/// Piecewise smoothstep through `keys` (time s, value), holding the end values outside them.
+fn eased_keys(t: f64, keys: &[(f64, f64)]) -> f64 {
+    let (first, last) = (keys[0], keys[keys.len() - 1]);
+    if t <= first.0 {
+        return first.1;
+    }
+    keys.windows(2)
+        .find(|w| t < w[1].0)
+        .map_or(last.1, |w| {
+            let ((t0, v0), (t1, v1)) = (w[0], w[1]);
+            v0 + (v1 - v0) * smoothstep((t - t0) / (t1 - t0))
+        })
+}
+
+/// 0 → 1 over u ∈ [0, 1] at constant rate, except that the rate eases in and out (smoothstep)
+/// over the first and last `ease` of the interval; u is clamped to [0, 1].
+fn eased_linear(u: f64, ease: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    // Cruise rate such that the total rise is 1: the two ramps average half the rate.
+    let rate = 1.0 / (1.0 - ease);
+    // ∫₀ˣ smoothstep = x³ − x⁴/2, scaled to the ramp's length.
+    let ramp = |x: f64| rate * ease * (x * x * x - 0.5 * x * x * x * x);
+    if u < ease {
+        ramp(u / ease)
+    } else if u > 1.0 - ease {
+        1.0 - ramp((1.0 - u) / ease)
+    } else {
+        rate * (0.5 * ease + (u - ease))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use chahan::recording::parse;
+
+    /// Tilt in degrees (positive lowers +x) of a rotation about world z.
+    fn tilt_deg(q: Quat) -> f64 {
+        (-2.0 * q.z.atan2(q.w)).to_degrees()
+    }
+
+    fn extremes(r: &Recording) -> (f64, f64) {
+        r.samples.iter().map(|s| tilt_deg(s.pose.orientation)).fold((f64::MAX, f64::MIN), |(lo, hi), d| (lo.min(d), hi.max(d)))
+    }
+
+    #[test]
+    fn shipped_recordings_parse_with_specified_durations_and_tilts() {
+        // (name, duration s, min tilt °, max tilt °)
+        let expected = [
+            ("slide-wall-to-wall.jsonl", 12.0, -25.0, 25.0),
+            ("tilt-to-spill.jsonl", 17.0, 0.0, 60.0),
+            ("shake.jsonl", 8.0, 0.0, 0.0),
+            ("tip-out.jsonl", 9.0, 0.0, 120.0),
+        ];
+        let shipped = shipped();
+        assert_eq!(shipped.len(), expected.len());
+        for ((name, recording), (want_name, duration_s, min_deg, max_deg)) in shipped.iter().zip(expected) {
+            assert_eq!(*name, want_name);
+            let back = parse(&recording.to_jsonl()).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(&back, recording, "{name} round trip");
+            assert_eq!(back.duration_s(), duration_s, "{name}");
+            assert_eq!(back.samples.len(), (duration_s * HZ) as usize + 1, "{name}");
+            let (lo, hi) = extremes(&back);
+            assert!((lo - min_deg).abs() < 1e-9 && (hi - max_deg).abs() < 1e-9, "{name}: tilt {lo}..{hi}°");
+            assert_eq!(back.samples[0].pose, PanPose::new(REST_POSITION_M, Quat::IDENTITY), "{name} starts at rest");
+        }
+    }
+
+    #[test]
+    fn tilts_lower_the_positive_x_side() {
+        let r = slide_wall_to_wall();
+        let rim = r.pose_at(3.0).to_world(Vec3::new(0.1, 0.0, 0.0));
+        assert!(rim.y < REST_POSITION_M.y);
+    }
+
+    #[test]
+    fn shake_has_its_amplitude_and_ends_at_rest() {
+        let r = shake();
+        let max_x = r.samples.iter().map(|s| s.pose.position_m.x.abs()).fold(0.0, f64::max);
+        assert!((max_x - 0.03).abs() < 1e-3, "{max_x}");
+        let end = r.samples.last().unwrap().pose.position_m;
+        assert!((end - REST_POSITION_M).length() < 1e-12);
+    }
+
+    #[test]
+    fn tip_out_reaches_the_plate() {
+        let r = tip_out();
+        let p = r.pose_at(4.0).position_m;
+        assert!((p - Vec3::new(0.28, 0.22, 0.0)).length() < 1e-12);
+    }
+
+    #[test]
+    fn eased_linear_rises_smoothly_at_constant_cruise_rate() {
+        let e = 1.0 / 12.0;
+        assert_eq!(eased_linear(0.0, e), 0.0);
+        assert!((eased_linear(1.0, e) - 1.0).abs() < 1e-15);
+        assert!((eased_linear(0.5, e) - 0.5).abs() < 1e-15);
+        let h = 1e-6;
+        for u in [e, 1.0 - e] {
+            // Continuous value and slope across the ramp ends.
+            let (below, above) = (eased_linear(u - h, e), eased_linear(u + h, e));
+            assert!(((above - below) / (2.0 * h) - 1.0 / (1.0 - e)).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn write_all_writes_every_file() {
+        let dir = std::env::temp_dir().join(format!("chahan-recordings-{}", std::process::id()));
+        let paths = write_all(&dir).unwrap();
+        assert_eq!(paths.len(), 4);
+        for path in &paths {
+            parse(&std::fs::read_to_string(path).unwrap()).unwrap();
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

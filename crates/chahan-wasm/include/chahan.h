@@ -1,0 +1,117 @@
+/* chahan.h — the stable C ABI of the Chahan granular-food model.
+ *
+ * The same functions are exported by the WebAssembly module (chahan.wasm, no imports) and
+ * by the native static/dynamic library of crate `chahan-wasm`.
+ *
+ * Conventions: SI units (m, s, kg). World frame: y up, gravity (0, -9.81, 0) m/s^2.
+ * Pan-local frame: origin at the floor centre, y along the floor normal, x and z in the
+ * floor plane. Quaternions are (x, y, z, w) and rotate pan-local vectors into the world.
+ *
+ * Buffers returned by the accessors belong to the simulation and stay valid until the next
+ * call of chahan_sim_step / chahan_sim_reset / chahan_sim_free. In WebAssembly, memory growth
+ * detaches typed-array views: re-create views from the pointers once per frame.
+ *
+ * Every function that can fail returns a status: 0 on success, a negative CHAHAN_E_* code on
+ * failure; chahan_sim_last_error() then describes what was wrong. No call stores NaN.
+ */
+#ifndef CHAHAN_H
+#define CHAHAN_H
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define CHAHAN_ABI_VERSION 1u
+
+#define CHAHAN_OK 0
+#define CHAHAN_E_INVALID_ARGUMENT (-1) /* a non-finite or out-of-range argument */
+#define CHAHAN_E_NULL (-2)             /* a null handle */
+#define CHAHAN_E_PARSE (-3)            /* a malformed recording */
+
+/* Container presets. */
+#define CHAHAN_CONTAINER_ROUND_PAN 0u   /* the thesis's pan: diameter 0.325 m, wall 0.064 m */
+#define CHAHAN_CONTAINER_SQUARE_TRAY 1u /* 0.30 m x 0.30 m, wall 0.04 m */
+#define CHAHAN_CONTAINER_BAKING_DISH 2u /* 0.33 m x 0.23 m, wall 0.06 m */
+
+/* Lattice kinds. */
+#define CHAHAN_LATTICE_RING 0u   /* param = number of rings n: 1 + 3n(n+1) points */
+#define CHAHAN_LATTICE_SQUARE 1u /* param = spacing in m */
+
+/* Models. */
+#define CHAHAN_MODEL_THESIS 0u        /* thesis model + readings + repose collapse (default) */
+#define CHAHAN_MODEL_THESIS_STRICT 1u /* the equations as printed, no repose collapse */
+#define CHAHAN_MODEL_LATTICE_ONLY 2u  /* the old lattice model of reference [14] */
+
+/* Parameter ids for chahan_sim_set_param / chahan_sim_get_param. */
+#define CHAHAN_PARAM_REPOSE_ANGLE_DEG 0u /* angle of repose theta, degrees */
+#define CHAHAN_PARAM_MU_STATIC 1u        /* static friction coefficient, floor */
+#define CHAHAN_PARAM_MU_KINETIC 2u       /* kinetic friction coefficient, floor */
+
+typedef struct ChahanSim ChahanSim;
+
+uint32_t chahan_abi_version(void);
+
+/* Creates a simulation: container preset, lattice kind and parameter, model, seed, and the
+ * initial volume of rice in m^3 (spread evenly over the floor). Returns NULL on invalid input;
+ * chahan_last_create_error() then says why. */
+ChahanSim *chahan_sim_new(uint32_t container, uint32_t lattice_kind, double lattice_param,
+                          uint32_t model, uint32_t seed, double volume_m3);
+const char *chahan_last_create_error(void);
+uint32_t chahan_last_create_error_len(void);
+void chahan_sim_free(ChahanSim *sim);
+int32_t chahan_sim_reset(ChahanSim *sim, uint32_t seed);
+
+int32_t chahan_sim_set_param(ChahanSim *sim, uint32_t param, double value);
+double chahan_sim_get_param(const ChahanSim *sim, uint32_t param);
+
+/* Advances by dt seconds (0 < dt <= 0.1) with the pan at the given world pose at the end of
+ * the step (position m, orientation quaternion x y z w, need not be exactly unit). */
+int32_t chahan_sim_step(ChahanSim *sim, double dt_s, double px, double py, double pz,
+                        double qx, double qy, double qz, double qw);
+
+const char *chahan_sim_last_error(const ChahanSim *sim);
+uint32_t chahan_sim_last_error_len(const ChahanSim *sim);
+
+/* Volumes, m^3: [initial, pan, air, plate, counter] (5 doubles). */
+const double *chahan_sim_volumes(const ChahanSim *sim);
+double chahan_sim_step_time_s(const ChahanSim *sim); /* simulated time so far, s */
+
+/* Which body: 0 = pan, 1 = plate, 2 = counter. Each is a container with its own lattice. */
+uint32_t chahan_sim_lattice_len(const ChahanSim *sim, uint32_t body);
+const float *chahan_sim_lattice_xz(const ChahanSim *sim, uint32_t body);      /* 2 floats per point, body-local m */
+const float *chahan_sim_mesh_height(const ChahanSim *sim, uint32_t body);     /* 1 float per point, m, height to draw the mesh at */
+uint32_t chahan_sim_triangle_count(const ChahanSim *sim, uint32_t body);
+const uint32_t *chahan_sim_triangles(const ChahanSim *sim, uint32_t body);    /* 3 indices per triangle */
+double chahan_sim_spacing_m(const ChahanSim *sim, uint32_t body);             /* H_m, m */
+uint32_t chahan_sim_outline_len(const ChahanSim *sim, uint32_t body);         /* polygon vertices */
+const float *chahan_sim_outline_xz(const ChahanSim *sim, uint32_t body);      /* 2 floats per vertex, body-local m, CCW seen from +y */
+double chahan_sim_wall_height_m(const ChahanSim *sim, uint32_t body);
+/* Body pose in the world: 7 doubles (px py pz qx qy qz qw). The pan's is the last step's pose. */
+const double *chahan_sim_body_pose(const ChahanSim *sim, uint32_t body);
+
+/* Existence-probability particles of a body: count, and 4 floats each (x, y, z, diameter),
+ * body-local m. */
+uint32_t chahan_sim_ep_count(const ChahanSim *sim, uint32_t body);
+const float *chahan_sim_ep_particles(const ChahanSim *sim, uint32_t body);
+
+/* Free-fall particles: count, and 4 floats each (x, y, z, diameter), world m. */
+uint32_t chahan_sim_ff_count(const ChahanSim *sim);
+const float *chahan_sim_ff_particles(const ChahanSim *sim);
+
+/* Bytes for passing a recording in: allocate, write UTF-8 JSON Lines, call, free. */
+uint8_t *chahan_alloc(uint32_t len);
+void chahan_free(uint8_t *ptr, uint32_t len);
+
+/* Replays a recording (the CLI's format) at hz steps per second with a fresh simulation of
+ * the given configuration; writes the final volumes [initial, pan, air, plate, counter] to
+ * out (5 doubles). Returns the number of steps, or a negative status (then
+ * chahan_last_create_error() says why, naming the line). */
+int64_t chahan_replay(const uint8_t *recording, uint32_t len, uint32_t container,
+                      uint32_t lattice_kind, double lattice_param, uint32_t model, uint32_t seed,
+                      double volume_m3, double hz, double *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* CHAHAN_H */

@@ -1,0 +1,219 @@
+//! Free-fall particles (3.4.3): rice that crossed the spill boundary leaves the heightfield as
+//! particles of volume `A_cell · H_m` (or small clumps of a few, chapter 5 item 1), runs along
+//! the spill boundary to the rim, then flies ballistically. No particle–particle collisions
+//! (as in the thesis), but never through the pan: a particle inside the pan stays on or above
+//! its floor and inside its walls until it leaves over the rim. Particles land on the plate or
+//! the counter, whose heightfields take their volume; nothing is ever deleted.
+
+use crate::container::Container;
+use crate::heap::Heap;
+use crate::kinematics::PanMotion;
+use crate::math::Vec3;
+use crate::pose::PanPose;
+use crate::rng;
+use crate::spill_boundary::{height_a, height_b, BoundaryA};
+
+/// What a particle is doing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Phase {
+    /// Running from where it spilled to the rim along the spill boundary, in the pan frame.
+    RimRun { from: Vec3, to: Vec3, progress: f64, duration_s: f64 },
+    /// Ballistic, world frame.
+    Flight,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    /// World position, m.
+    pub position_m: Vec3,
+    /// World velocity, m/s.
+    pub velocity_m_s: Vec3,
+    /// Rice it carries, m³.
+    pub volume_m3: f64,
+    /// Drawn diameter, m.
+    pub diameter_m: f64,
+    pub phase: Phase,
+    /// Position in the pan frame at the end of the last step, m (for crossing tests).
+    pub previous_local_m: Vec3,
+    /// Inside the pan's open volume (over the floor, below the rim).
+    pub inside_pan: bool,
+}
+
+/// Where free-fall particles ended this step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Landed {
+    pub pan_m3: f64,
+    pub plate_m3: f64,
+    pub counter_m3: f64,
+}
+
+/// The pool of free-fall particles and their render buffer.
+#[derive(Clone, Debug, Default)]
+pub struct FreeFall {
+    pub particles: Vec<Particle>,
+    /// x, y, z (world, m) and diameter (m) per particle.
+    pub render: Vec<f32>,
+}
+
+/// The bodies particles can meet.
+pub struct Bodies<'a> {
+    pub pan: &'a mut Heap,
+    pub plate: &'a mut Heap,
+    pub plate_pose: &'a PanPose,
+    pub counter: &'a mut Heap,
+    pub counter_pose: &'a PanPose,
+}
+
+impl FreeFall {
+    pub fn volume_m3(&self) -> f64 {
+        self.particles.iter().map(|p| p.volume_m3).sum()
+    }
+
+    /// Turns each point's carry into particles of one particle volume `A·H_m` or a small clump
+    /// (3.12: the fraction of a particle stays in the carry for the next step).
+    #[allow(clippy::too_many_arguments)]
+    pub fn emit(&mut self, pan: &mut Heap, motion: &PanMotion, a: &BoundaryA, repose_angle_rad: f64, run_speed_m_s: f64, capacity: usize, max_clump: u32, seed: u64, stream: u64) {
+        let h_m = pan.lattice.spacing_m;
+        let unit = pan.lattice.cell_area_m2 * h_m;
+        let tan_theta = libm::tan(repose_angle_rad);
+        let k_s = pan.container.wall_height_m();
+        for i in 0..pan.lattice.len() {
+            let mut draw = 0u64;
+            while pan.spill_carry_m3[i] >= unit {
+                let whole = (pan.spill_carry_m3[i] / unit) as u32;
+                let full = self.particles.len() >= capacity;
+                let wanted = 1 + (rng::uniform(seed, stream, (i as u64) << 8 | draw) * max_clump as f64) as u32;
+                // A full pool takes the whole carry as one clump instead of refusing it.
+                let k = if full { whole } else { wanted.min(whole).max(1) };
+                if full && self.particles.len() >= capacity * 2 {
+                    break; // hard bound: the carry waits (it is counted as in the air)
+                }
+                draw += 1;
+                let volume = k as f64 * unit;
+                pan.spill_carry_m3[i] -= volume;
+                let (x, z) = (pan.lattice.x[i], pan.lattice.z[i]);
+                let over_a = height_a(&pan.container, a, x, z) < height_b(pan.lattice.edge_distance_m[i], tan_theta, k_s);
+                let edge = if over_a { a.lowest_edge } else { pan.container.nearest_edge(x, z) };
+                let e = pan.container.edges()[edge];
+                let rim = e.closest_point(x, z);
+                let diameter = h_m * libm::cbrt(k as f64);
+                let from = Vec3::new(x, pan.height_m[i] + 0.5 * diameter, z);
+                let to = Vec3::new(rim[0] + e.normal[0] * diameter, k_s + 0.5 * diameter, rim[1] + e.normal[1] * diameter);
+                let duration = ((to - from).length() / run_speed_m_s).max(1e-3);
+                self.particles.push(Particle {
+                    position_m: motion.pose.to_world(from),
+                    velocity_m_s: motion.velocity_of(from),
+                    volume_m3: volume,
+                    diameter_m: diameter,
+                    phase: Phase::RimRun { from, to, progress: 0.0, duration_s: duration },
+                    previous_local_m: from,
+                    inside_pan: true,
+                });
+            }
+        }
+    }
+
+    /// Moves every particle by `dt_s` and lands those that reach a body.
+    pub fn advance(&mut self, dt_s: f64, gravity_m_s2: f64, motion: &PanMotion, bodies: Bodies<'_>) -> Landed {
+        let mut landed = Landed::default();
+        let g = Vec3::new(0.0, -gravity_m_s2, 0.0);
+        let pose = motion.pose;
+        let pan_c: Container = bodies.pan.container.clone();
+        let k_s = pan_c.wall_height_m();
+        let mut i = 0;
+        while i < self.particles.len() {
+            let p = &mut self.particles[i];
+            let r = 0.5 * p.diameter_m;
+            match p.phase {
+                Phase::RimRun { from, to, progress, duration_s } => {
+                    let progress = progress + dt_s / duration_s;
+                    if progress >= 1.0 {
+                        let run = (to - from) * (1.0 / duration_s);
+                        p.position_m = pose.to_world(to);
+                        p.velocity_m_s = motion.velocity_of(to) + pose.orientation.rotate(run);
+                        p.phase = Phase::Flight;
+                        p.inside_pan = false;
+                        p.previous_local_m = to;
+                    } else {
+                        let local = from + (to - from) * progress;
+                        p.position_m = pose.to_world(local);
+                        p.velocity_m_s = motion.velocity_of(local);
+                        p.phase = Phase::RimRun { from, to, progress, duration_s };
+                        p.previous_local_m = local;
+                    }
+                    i += 1;
+                    continue;
+                }
+                Phase::Flight => {
+                    p.velocity_m_s = p.velocity_m_s + g * dt_s;
+                    p.position_m = p.position_m + p.velocity_m_s * dt_s;
+                }
+            }
+            // Never through the pan: test the move in the pan frame.
+            let mut local = pose.to_local(p.position_m);
+            let over_floor = pan_c.contains(local.x, local.z);
+            let mut land_in_pan = false;
+            if p.inside_pan {
+                if over_floor && local.y <= r {
+                    land_in_pan = true; // back on the floor (or the rice): the heap takes it
+                } else if !over_floor && local.y < k_s {
+                    // would pass through a wall: stay inside, moving with the pan
+                    let c = pan_c.clamp_inside(local.x, local.z, r);
+                    local = Vec3::new(c[0], local.y.max(r), c[1]);
+                    p.position_m = pose.to_world(local);
+                    p.velocity_m_s = motion.velocity_of(local);
+                } else {
+                    p.inside_pan = over_floor && local.y <= k_s;
+                }
+            } else if over_floor && local.y <= k_s && local.y >= -0.01 - r {
+                let prev = p.previous_local_m;
+                if prev.y > k_s && pan_c.contains(prev.x, prev.z) {
+                    p.inside_pan = true; // fell in over the rim
+                    if local.y <= r {
+                        land_in_pan = true;
+                    }
+                } else {
+                    // hit the wall or the bottom from outside: back out, moving with the pan
+                    local = prev;
+                    p.position_m = pose.to_world(local);
+                    p.velocity_m_s = motion.velocity_of(local);
+                }
+            }
+            p.previous_local_m = local;
+            if land_in_pan {
+                let v = p.volume_m3;
+                bodies.pan.deposit(local.x, local.z, v);
+                landed.pan_m3 += v;
+                self.particles.swap_remove(i);
+                continue;
+            }
+            // The plate, then the counter.
+            let on_plate = bodies.plate_pose.to_local(p.position_m);
+            if bodies.plate.container.contains(on_plate.x, on_plate.z) {
+                let j = bodies.plate.lattice.nearest(on_plate.x, on_plate.z);
+                if on_plate.y <= bodies.plate.height_m[j] + r {
+                    let v = p.volume_m3;
+                    bodies.plate.deposit(on_plate.x, on_plate.z, v);
+                    landed.plate_m3 += v;
+                    self.particles.swap_remove(i);
+                    continue;
+                }
+            }
+            let on_counter = bodies.counter_pose.to_local(p.position_m);
+            if on_counter.y <= r || !on_counter.is_finite() {
+                let v = p.volume_m3;
+                let c = bodies.counter.container.clamp_inside(on_counter.x, on_counter.z, 0.0);
+                bodies.counter.deposit(c[0], c[1], v);
+                landed.counter_m3 += v;
+                self.particles.swap_remove(i);
+                continue;
+            }
+            i += 1;
+        }
+        self.render.clear();
+        for p in &self.particles {
+            self.render.extend_from_slice(&[p.position_m.x as f32, p.position_m.y as f32, p.position_m.z as f32, p.diameter_m as f32]);
+        }
+        landed
+    }
+}

@@ -1,0 +1,132 @@
+//! Every tuning constant of the model in one place, with its unit and the equation it feeds.
+
+/// Which equations drive the heightfield.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// The thesis's model with the project's readings (model.md) and the repose-collapse
+    /// extension: what the app shows by default.
+    Thesis,
+    /// The equations as printed (2.6–2.12 literally, no repose collapse), to show what they do.
+    ThesisStrict,
+    /// The old lattice model of reference [14]: no particles, heights below `H_m` gathered into
+    /// neighbouring points, no spill.
+    LatticeOnly,
+}
+
+impl Model {
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Thesis => "thesis",
+            Model::ThesisStrict => "thesis-strict",
+            Model::LatticeOnly => "lattice-only",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Model> {
+        match s {
+            "thesis" => Some(Model::Thesis),
+            "thesis-strict" => Some(Model::ThesisStrict),
+            "lattice-only" => Some(Model::LatticeOnly),
+            _ => None,
+        }
+    }
+}
+
+/// Tuning constants. Defaults are stated here once; tests and the CLI refer to them by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Magnitude of gravity, m/s² (world −y).
+    pub gravity_m_s2: f64,
+    /// Angle of repose `θ` of the rice, rad (3.6, 3.8 and the repose collapse).
+    pub repose_angle_rad: f64,
+    /// Static friction coefficient of rice on the floor: `F'_s = μ_s · F_n` (2.12).
+    pub mu_static: f64,
+    /// Kinetic friction coefficient of rice on the floor: `F'_k = μ_k · F_n` (2.12).
+    pub mu_kinetic: f64,
+    /// Semi-major radius of the deformation surface before the wall takes its share, m:
+    /// the constant `T` of 2.11 (`a = T − |N'_s|`).
+    pub reach_m: f64,
+    /// Wall gain, dimensionless: the constant `T` of 2.9. In the thesis model `|N'_s|` is this
+    /// gain × `reach_m` × the fraction of the group pressed into the wall (model.md §7.1).
+    pub wall_gain: f64,
+    /// Height gain of 2.12 as printed (`b = T (F − F'_k) √V`), used only by
+    /// [`Model::ThesisStrict`], in s⁻¹·m^-1.5 per (m/s²) so that `b` comes out in m per step.
+    pub strict_height_gain: f64,
+    /// Length of the half-elliptic cylinder across the force direction, m (2.3 "楕円柱の長さ").
+    pub cylinder_length_m: f64,
+    /// Height of the plate-shaped deformation surface (3.3.2) as a fraction of the bump height
+    /// `b`; it never exceeds `H_m`.
+    pub plate_fraction: f64,
+    /// A point is still (3.3.3) while its height changes by at most this fraction of `H_m`
+    /// per 1/60 s.
+    pub stillness_fraction: f64,
+    /// Convergence of the repose collapse: stop once no slope exceeds `tan θ` by more than this
+    /// fraction of `H_m` of height.
+    pub collapse_tolerance_fraction: f64,
+    /// Upper bound on relaxation sweeps of the repose collapse per step.
+    pub collapse_max_sweeps: u32,
+    /// Time constant of the low-pass on the pan's measured acceleration and angular velocity, s.
+    pub kinematics_filter_s: f64,
+    /// Time constant of the low-pass on the force that places spill boundary A, s: the rice
+    /// needs time to flow to the rim, so a brief shake does not empty the pan.
+    pub spill_filter_s: f64,
+    /// Speed at which spilled rice runs along the spill boundary to the rim, m/s.
+    pub rim_run_speed_m_s: f64,
+    /// Largest number of free-fall particles alive at once.
+    pub particle_capacity: usize,
+    /// Largest free-fall particle, in particle volumes `A_cell · H_m` (clumps, chapter 5 item 1).
+    pub max_clump: u32,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            gravity_m_s2: 9.81,
+            repose_angle_rad: 35f64.to_radians(),
+            mu_static: 0.50,
+            mu_kinetic: 0.40,
+            reach_m: 0.06,
+            wall_gain: 1.0,
+            strict_height_gain: 4.0,
+            cylinder_length_m: 0.40,
+            plate_fraction: 0.25,
+            stillness_fraction: 0.02,
+            collapse_tolerance_fraction: 1e-3,
+            collapse_max_sweeps: 48,
+            kinematics_filter_s: 0.02,
+            spill_filter_s: 0.15,
+            rim_run_speed_m_s: 0.4,
+            particle_capacity: 20_000,
+            max_clump: 3,
+        }
+    }
+}
+
+impl Params {
+    /// Checks every field; the message names the field and the value.
+    pub fn validate(&self) -> Result<(), String> {
+        fn check(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+            if !v.is_finite() || v < lo || v > hi {
+                return Err(format!("parameter {name} = {v} is outside [{lo}, {hi}]"));
+            }
+            Ok(())
+        }
+        check("gravity_m_s2", self.gravity_m_s2, 0.0, 100.0)?;
+        check("repose_angle_rad", self.repose_angle_rad, 1f64.to_radians(), 80f64.to_radians())?;
+        check("mu_static", self.mu_static, 0.0, 5.0)?;
+        check("mu_kinetic", self.mu_kinetic, 0.0, self.mu_static.max(0.0))?;
+        check("reach_m", self.reach_m, 1e-4, 10.0)?;
+        check("wall_gain", self.wall_gain, 0.0, 100.0)?;
+        check("strict_height_gain", self.strict_height_gain, 0.0, 1e6)?;
+        check("cylinder_length_m", self.cylinder_length_m, 1e-4, 100.0)?;
+        check("plate_fraction", self.plate_fraction, 0.0, 1.0)?;
+        check("stillness_fraction", self.stillness_fraction, 0.0, 1.0)?;
+        check("collapse_tolerance_fraction", self.collapse_tolerance_fraction, 1e-9, 1.0)?;
+        check("collapse_max_sweeps", self.collapse_max_sweeps as f64, 1.0, 10_000.0)?;
+        check("kinematics_filter_s", self.kinematics_filter_s, 0.0, 1.0)?;
+        check("spill_filter_s", self.spill_filter_s, 0.0, 5.0)?;
+        check("rim_run_speed_m_s", self.rim_run_speed_m_s, 1e-3, 100.0)?;
+        check("particle_capacity", self.particle_capacity as f64, 1.0, 1e7)?;
+        check("max_clump", self.max_clump as f64, 1.0, 64.0)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,668 @@
+//! Recorded pan motions: the JSON Lines recording format, its validating parser and playback.
+//!
+//! Line 1 is a header:
+//!
+//! ```text
+//! {"format":"chahan-recording","version":1,"units":{"time":"s","position":"m","orientation":"quaternion xyzw, pan-local to world"},"frame":"world, y up, gravity -y","description":"...","hz":120}
+//! ```
+//!
+//! (`description` and `hz` are optional). Every further line is one sample:
+//!
+//! ```text
+//! {"t":0.016667,"p":[0,0.15,0],"q":[0,0,0,1]}
+//! ```
+//!
+//! `t` is the time in s, `p` the pan floor centre in world m, `q` the pan-local → world rotation as a
+//! unit quaternion `[x, y, z, w]`. Blank lines may only trail the file.
+//!
+//! The parser is strict because a recording drives a physics model: a typo, a unit mix-up or a
+//! tracking glitch should stop the run with a line number rather than fling the rice.
+
+use core::fmt;
+
+use serde_json::{Map, Value};
+
+use crate::math::{Quat, Vec3};
+use crate::pose::PanPose;
+
+/// The header's `format` value.
+pub const FORMAT: &str = "chahan-recording";
+/// The only format version this parser reads.
+pub const VERSION: u64 = 1;
+/// The header's `units.time` value.
+pub const UNIT_TIME: &str = "s";
+/// The header's `units.position` value.
+pub const UNIT_POSITION: &str = "m";
+/// The header's `units.orientation` value.
+pub const UNIT_ORIENTATION: &str = "quaternion xyzw, pan-local to world";
+/// The header's `frame` value.
+pub const FRAME: &str = "world, y up, gravity -y";
+
+/// Largest accepted |position component|, m: anything beyond is a unit or tracking error.
+pub const MAX_POSITION_M: f64 = 1e3;
+/// Largest accepted sample time, s (about 11.5 days).
+pub const MAX_TIME_S: f64 = 1e6;
+/// Largest accepted |‖q‖ − 1| before re-normalisation.
+pub const QUAT_NORM_TOLERANCE: f64 = 1e-3;
+/// Largest accepted distance between consecutive sample positions, m.
+pub const MAX_JUMP_M: f64 = 0.5;
+
+/// Quaternions closer to unit than this are kept verbatim rather than re-normalised, so that a
+/// written recording reads back bit for bit (normalising twice may move the last bit).
+const QUAT_KEEP_TOLERANCE: f64 = 1e-12;
+
+/// One pose of the pan at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time since the recording's start, s (≥ 0, strictly increasing along a recording).
+    pub time_s: f64,
+    /// Pan pose in the world frame (position m, unit orientation).
+    pub pose: PanPose,
+}
+
+/// A validated pan motion: at least one sample, times strictly increasing from ≥ 0 s.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recording {
+    /// Free text from the header (empty when absent).
+    pub description: String,
+    /// Samples in time order.
+    pub samples: Vec<Sample>,
+}
+
+/// Why a recording was rejected, and on which line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordingError {
+    /// 1-based line number of the offending line.
+    pub line: usize,
+    pub kind: RecordingErrorKind,
+}
+
+/// The ways a recording can be malformed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RecordingErrorKind {
+    /// The text has no non-blank line.
+    Empty,
+    /// Line 1 is JSON but has no `format` field (a sample, say).
+    MissingHeader,
+    /// The header names another format.
+    UnknownFormat { found: String },
+    /// The header's `version` is not one this parser reads (the JSON text found).
+    UnsupportedVersion { found: String },
+    /// A header field (`units`, `frame`) differs from the only accepted value (JSON texts).
+    HeaderMismatch { field: &'static str, found: String, expected: String },
+    /// The header's `hz` is not a positive sampling rate, Hz.
+    BadRate { hz: f64 },
+    /// A blank line before the last sample.
+    BlankLine,
+    /// The line is not valid JSON (serde_json's message, without its position).
+    Json { message: String, column: usize },
+    /// The line is JSON but not an object.
+    NotAnObject,
+    /// A required field is absent.
+    MissingField { field: &'static str },
+    /// A field has the wrong JSON type or array length.
+    WrongType { field: &'static str, expected: &'static str },
+    /// A number beyond the plausible range (`limit` is the largest accepted magnitude).
+    OutOfRange { field: &'static str, value: f64, limit: f64 },
+    /// The first sample's time is negative, s.
+    NegativeStartTime { time_s: f64 },
+    /// A sample's time is not after the previous one's, s.
+    TimeNotIncreasing { time_s: f64, previous_s: f64 },
+    /// ‖q‖ differs from 1 by more than [`QUAT_NORM_TOLERANCE`].
+    NonUnitQuaternion { norm: f64 },
+    /// The position moved more than [`MAX_JUMP_M`] since the previous sample, m.
+    PositionJump { distance_m: f64 },
+    /// The header is not followed by any sample.
+    NoSamples,
+}
+
+impl fmt::Display for RecordingErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use RecordingErrorKind::*;
+        match self {
+            Empty => write!(f, "empty file: expected a \"{FORMAT}\" header line"),
+            MissingHeader => write!(f, "missing header: the first line has no \"format\" field"),
+            UnknownFormat { found } => write!(f, "unknown format {found:?} (expected {FORMAT:?})"),
+            UnsupportedVersion { found } => write!(f, "unsupported version {found} (expected {VERSION})"),
+            HeaderMismatch { field, found, expected } => {
+                write!(f, "header field \"{field}\" is {found} (expected {expected})")
+            }
+            BadRate { hz } => write!(f, "sampling rate hz = {hz} is not positive"),
+            BlankLine => write!(f, "blank line before the last sample"),
+            Json { message, column } => write!(f, "malformed JSON at column {column}: {message}"),
+            NotAnObject => write!(f, "expected a JSON object"),
+            MissingField { field } => write!(f, "missing field \"{field}\""),
+            WrongType { field, expected } => write!(f, "field \"{field}\" must be {expected}"),
+            OutOfRange { field, value, limit } => {
+                let unit = field_unit(field);
+                write!(f, "\"{field}\" value {value}{unit} is out of range (magnitude at most {limit}{unit})")
+            }
+            NegativeStartTime { time_s } => write!(f, "first time {time_s} s is negative"),
+            TimeNotIncreasing { time_s, previous_s } if time_s == previous_s => {
+                write!(f, "time does not advance ({time_s} s twice)")
+            }
+            TimeNotIncreasing { time_s, previous_s } => {
+                write!(f, "time goes backwards ({time_s} s after {previous_s} s)")
+            }
+            NonUnitQuaternion { norm } => write!(
+                f,
+                "quaternion is not unit (norm {norm:.6}, tolerance {QUAT_NORM_TOLERANCE})"
+            ),
+            PositionJump { distance_m } => write!(
+                f,
+                "jump of {distance_m:.3} m in one sample (at most {MAX_JUMP_M} m)"
+            ),
+            NoSamples => write!(f, "no samples: at least one is required after the header"),
+        }
+    }
+}
+
+fn field_unit(field: &str) -> &'static str {
+    match field {
+        "t" => " s",
+        "p" => " m",
+        _ => "",
+    }
+}
+
+impl fmt::Display for RecordingError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "line {}: {}", self.line, self.kind)
+    }
+}
+
+impl std::error::Error for RecordingError {}
+
+/// Parses and validates a recording. Never panics, whatever the input.
+pub fn parse(text: &str) -> Result<Recording, RecordingError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
+    let err = |line, kind| RecordingError { line, kind };
+
+    if text.trim().is_empty() {
+        return Err(err(1, RecordingErrorKind::Empty));
+    }
+    let (_, header_line) = lines.next().unwrap_or((1, ""));
+    let description = parse_header(header_line).map_err(|k| err(1, k))?;
+
+    let mut samples: Vec<Sample> = Vec::new();
+    let mut blank_since: Option<usize> = None;
+    for (line, raw) in lines {
+        if raw.trim().is_empty() {
+            blank_since.get_or_insert(line);
+            continue;
+        }
+        if let Some(blank) = blank_since {
+            return Err(err(blank, RecordingErrorKind::BlankLine));
+        }
+        let sample = parse_sample(raw, samples.last()).map_err(|k| err(line, k))?;
+        samples.push(sample);
+    }
+    if samples.is_empty() {
+        return Err(err(2, RecordingErrorKind::NoSamples));
+    }
+    Ok(Recording { description, samples })
+}
+
+fn parse_object(line: &str) -> Result<Map<String, Value>, RecordingErrorKind> {
+    match serde_json::from_str::<Value>(line) {
+        Ok(Value::Object(map)) => Ok(map),
+        Ok(_) => Err(RecordingErrorKind::NotAnObject),
+        Err(e) => {
+            // serde_json counts lines within this one line; the caller knows the file's line.
+            let full = e.to_string();
+            let suffix = format!(" at line {} column {}", e.line(), e.column());
+            let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+            Err(RecordingErrorKind::Json { message, column: e.column() })
+        }
+    }
+}
+
+/// Validates the header and returns its description.
+fn parse_header(line: &str) -> Result<String, RecordingErrorKind> {
+    use RecordingErrorKind::*;
+    let map = parse_object(line)?;
+    match map.get("format") {
+        None => return Err(MissingHeader),
+        Some(Value::String(s)) if s == FORMAT => {}
+        Some(Value::String(s)) => return Err(UnknownFormat { found: s.clone() }),
+        Some(_) => return Err(WrongType { field: "format", expected: "a string" }),
+    }
+    match map.get("version") {
+        None => return Err(MissingField { field: "version" }),
+        Some(v) if v.as_u64() == Some(VERSION) => {}
+        Some(v) => return Err(UnsupportedVersion { found: v.to_string() }),
+    }
+    let expected_units = expected_units();
+    match map.get("units") {
+        None => return Err(MissingField { field: "units" }),
+        Some(u) if *u == expected_units => {}
+        Some(u) => {
+            return Err(HeaderMismatch {
+                field: "units",
+                found: u.to_string(),
+                expected: expected_units.to_string(),
+            })
+        }
+    }
+    match map.get("frame") {
+        None => return Err(MissingField { field: "frame" }),
+        Some(Value::String(s)) if s == FRAME => {}
+        Some(v) => {
+            return Err(HeaderMismatch {
+                field: "frame",
+                found: v.to_string(),
+                expected: Value::from(FRAME).to_string(),
+            })
+        }
+    }
+    match map.get("hz") {
+        None => {}
+        Some(Value::Number(n)) => {
+            let hz = n.as_f64().unwrap_or(f64::NAN);
+            if !(hz > 0.0 && hz.is_finite()) {
+                return Err(BadRate { hz });
+            }
+        }
+        Some(_) => return Err(WrongType { field: "hz", expected: "a number" }),
+    }
+    match map.get("description") {
+        None => Ok(String::new()),
+        Some(Value::String(s)) => Ok(s.clone()),
+        Some(_) => Err(WrongType { field: "description", expected: "a string" }),
+    }
+}
+
+fn expected_units() -> Value {
+    let mut units = Map::new();
+    units.insert("time".into(), UNIT_TIME.into());
+    units.insert("position".into(), UNIT_POSITION.into());
+    units.insert("orientation".into(), UNIT_ORIENTATION.into());
+    Value::Object(units)
+}
+
+/// Parses one sample line and checks it against the previous sample.
+fn parse_sample(line: &str, previous: Option<&Sample>) -> Result<Sample, RecordingErrorKind> {
+    use RecordingErrorKind::*;
+    let map = parse_object(line)?;
+    let field = |name: &'static str| map.get(name).ok_or(MissingField { field: name });
+
+    let time_s = field("t")?.as_f64().ok_or(WrongType { field: "t", expected: "a number" })?;
+    let p: [f64; 3] = number_array(field("p")?, "p", "an array of 3 numbers")?;
+    let q: [f64; 4] = number_array(field("q")?, "q", "an array of 4 numbers")?;
+
+    // `!(x <= limit)` so that NaN would be rejected too.
+    if !(time_s.abs() <= MAX_TIME_S) {
+        return Err(OutOfRange { field: "t", value: time_s, limit: MAX_TIME_S });
+    }
+    if let Some(&value) = p.iter().find(|v| !(v.abs() <= MAX_POSITION_M)) {
+        return Err(OutOfRange { field: "p", value, limit: MAX_POSITION_M });
+    }
+    match previous {
+        None if time_s < 0.0 => return Err(NegativeStartTime { time_s }),
+        Some(prev) if !(time_s > prev.time_s) => {
+            return Err(TimeNotIncreasing { time_s, previous_s: prev.time_s })
+        }
+        _ => {}
+    }
+
+    let quat = Quat::from_array(q);
+    let norm = quat.norm();
+    if !((norm - 1.0).abs() <= QUAT_NORM_TOLERANCE) {
+        return Err(NonUnitQuaternion { norm });
+    }
+    let orientation = if (norm - 1.0).abs() <= QUAT_KEEP_TOLERANCE { quat } else { quat.normalized() };
+
+    let position_m = Vec3::from_array(p);
+    if let Some(prev) = previous {
+        let distance_m = (position_m - prev.pose.position_m).length();
+        if !(distance_m <= MAX_JUMP_M) {
+            return Err(PositionJump { distance_m });
+        }
+    }
+    Ok(Sample { time_s, pose: PanPose::new(position_m, orientation) })
+}
+
+fn number_array<const N: usize>(
+    value: &Value,
+    field: &'static str,
+    expected: &'static str,
+) -> Result<[f64; N], RecordingErrorKind> {
+    let wrong = RecordingErrorKind::WrongType { field, expected };
+    let items = value.as_array().ok_or(wrong.clone())?;
+    if items.len() != N {
+        return Err(wrong);
+    }
+    let mut out = [0.0; N];
+    for (o, item) in out.iter_mut().zip(items) {
+        *o = item.as_f64().ok_or(wrong.clone())?;
+    }
+    Ok(out)
+}
+
+impl Recording {
+    /// Samples `f(t)` at t = k / `hz` s for k = 0..=round(`duration_s` · `hz`); orientations are
+    /// normalised. The result is valid for [`parse`] if `f` moves less than [`MAX_JUMP_M`] per sample.
+    ///
+    /// # Panics
+    /// If `hz` is not positive and finite or `duration_s` is negative or not finite.
+    pub fn from_fn(
+        description: impl Into<String>,
+        hz: f64,
+        duration_s: f64,
+        f: impl Fn(f64) -> PanPose,
+    ) -> Recording {
+        assert!(hz > 0.0 && hz.is_finite(), "sampling rate must be positive, got {hz} Hz");
+        assert!(duration_s >= 0.0 && duration_s.is_finite(), "duration must be ≥ 0, got {duration_s} s");
+        let count = libm::round(duration_s * hz) as usize;
+        let samples = (0..=count)
+            .map(|k| {
+                let time_s = k as f64 / hz;
+                let pose = f(time_s);
+                Sample { time_s, pose: PanPose::new(pose.position_m, pose.orientation.normalized()) }
+            })
+            .collect();
+        Recording { description: description.into(), samples }
+    }
+
+    /// Time of the last sample, s (recordings start at t = 0; earlier poses hold the first sample).
+    pub fn duration_s(&self) -> f64 {
+        self.samples.last().map_or(0.0, |s| s.time_s)
+    }
+
+    /// The pose at time `t` s: clamped to the first/last sample outside their span, otherwise
+    /// linear in position and nlerp in orientation between the bracketing samples.
+    /// An empty recording gives the default pose.
+    pub fn pose_at(&self, t: f64) -> PanPose {
+        let (Some(first), Some(last)) = (self.samples.first(), self.samples.last()) else {
+            return PanPose::default();
+        };
+        // Index of the first sample strictly after t; NaN lands at 0, i.e. the first pose.
+        let i = self.samples.partition_point(|s| s.time_s <= t);
+        if i == 0 {
+            return first.pose;
+        }
+        if i == self.samples.len() {
+            return last.pose;
+        }
+        let (a, b) = (&self.samples[i - 1], &self.samples[i]);
+        if t == a.time_s {
+            return a.pose;
+        }
+        a.pose.interpolate(&b.pose, (t - a.time_s) / (b.time_s - a.time_s))
+    }
+
+    /// The recording as JSON Lines; numbers use Rust's shortest round-trip form, so
+    /// `parse(&r.to_jsonl()) == Ok(r)` bit for bit for any valid recording.
+    pub fn to_jsonl(&self) -> String {
+        // Written by hand to keep the documented key order (serde_json's map would sort it).
+        let string = |s: &str| Value::from(s).to_string();
+        let mut out = format!(
+            "{{\"format\":{},\"version\":{VERSION},\"units\":{{\"time\":{},\"position\":{},\"orientation\":{}}},\"frame\":{}",
+            string(FORMAT),
+            string(UNIT_TIME),
+            string(UNIT_POSITION),
+            string(UNIT_ORIENTATION),
+            string(FRAME),
+        );
+        if !self.description.is_empty() {
+            out.push_str(&format!(",\"description\":{}", string(&self.description)));
+        }
+        out.push_str("}\n");
+        for s in &self.samples {
+            let (p, q) = (s.pose.position_m, s.pose.orientation);
+            out.push_str(&format!(
+                "{{\"t\":{},\"p\":[{},{},{}],\"q\":[{},{},{},{}]}}\n",
+                s.time_s, p.x, p.y, p.z, q.x, q.y, q.z, q.w
+            ));
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use RecordingErrorKind as K;
+
+    const HEADER: &str = r#"{"format":"chahan-recording","version":1,"units":{"time":"s","position":"m","orientation":"quaternion xyzw, pan-local to world"},"frame":"world, y up, gravity -y"}"#;
+
+    fn with_header(body: &str) -> String {
+        format!("{HEADER}\n{body}")
+    }
+
+    fn sample_line(t: f64, p: [f64; 3], q: [f64; 4]) -> String {
+        format!("{{\"t\":{t},\"p\":[{},{},{}],\"q\":[{},{},{},{}]}}", p[0], p[1], p[2], q[0], q[1], q[2], q[3])
+    }
+
+    /// A valid recording with awkward numbers: 17-digit mantissas, tiny and negative values, −0.
+    fn awkward_recording(count: usize) -> Recording {
+        let mut samples = Vec::new();
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..count {
+            let time_s = k as f64 * 0.1 + next() * 0.01;
+            let position_m = Vec3::new(next() * 0.3 - 0.15, 0.15 + next() * 1e-9, if k == 0 { -0.0 } else { next() * 1e-300 });
+            let axis = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5);
+            let axis = axis * (1.0 / axis.length());
+            let orientation = Quat::from_axis_angle(axis, next() * 6.0 - 3.0).normalized();
+            samples.push(Sample { time_s, pose: PanPose::new(position_m, orientation) });
+        }
+        Recording { description: "awkward \"numbers\"\nand a \u{1F35A}".into(), samples }
+    }
+
+    /// Asserts that two recordings hold the same bits, naming the first differing number.
+    fn assert_same_bits(a: &Recording, b: &Recording) {
+        assert_eq!(a.samples.len(), b.samples.len());
+        let numbers = |s: &Sample| {
+            let (p, q) = (s.pose.position_m.to_array(), s.pose.orientation.to_array());
+            [s.time_s, p[0], p[1], p[2], q[0], q[1], q[2], q[3]]
+        };
+        for (k, (sa, sb)) in a.samples.iter().zip(&b.samples).enumerate() {
+            for (i, (x, y)) in numbers(sa).iter().zip(numbers(sb)).enumerate() {
+                assert_eq!(x.to_bits(), y.to_bits(), "sample {k}, number {i}: {x:e} vs {y:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn round_trip_is_bit_exact() {
+        let r = awkward_recording(300);
+        let text = r.to_jsonl();
+        let back = parse(&text).expect("written recording parses");
+        assert_eq!(back.description, r.description);
+        assert_same_bits(&back, &r);
+        assert_eq!(back.to_jsonl(), text);
+    }
+
+    #[test]
+    fn written_header_is_the_documented_one() {
+        let r = Recording::from_fn("", 1.0, 0.0, |_| PanPose::default());
+        assert_eq!(r.to_jsonl().lines().next(), Some(HEADER));
+    }
+
+    #[test]
+    fn parsed_recording_writes_back_identically() {
+        // Re-normalised quaternions must be stable on a second pass.
+        let text = with_header(&format!(
+            "{}\n{}\n",
+            sample_line(0.0, [0.0, 0.15, 0.0], [0.0, 0.0, 0.0, 1.0004]),
+            sample_line(0.5, [0.1, 0.15, 0.0], [0.1, 0.2, 0.3, 0.9274]),
+        ));
+        let once = parse(&text).unwrap();
+        let twice = parse(&once.to_jsonl()).unwrap();
+        assert_same_bits(&once, &twice);
+    }
+
+    #[test]
+    fn header_description_and_rate_are_optional() {
+        let body = sample_line(0.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0]);
+        assert_eq!(parse(&with_header(&body)).unwrap().description, "");
+        let header = HEADER.replacen('{', r#"{"description":"hi","hz":120,"#, 1);
+        let r = parse(&format!("{header}\n{body}")).unwrap();
+        assert_eq!(r.description, "hi");
+    }
+
+    #[test]
+    fn accepted_quaternions_are_renormalised() {
+        let text = with_header(&sample_line(0.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0005]));
+        let q = parse(&text).unwrap().samples[0].pose.orientation;
+        assert!((q.norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn trailing_blank_lines_and_crlf_are_accepted() {
+        let body = sample_line(0.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0]);
+        let text = with_header(&format!("{body}\r\n{}\r\n\r\n  \n", sample_line(1.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0])));
+        assert_eq!(parse(&text).unwrap().samples.len(), 2);
+    }
+
+    fn error_of(text: &str) -> RecordingError {
+        parse(text).expect_err("should be rejected")
+    }
+
+    #[test]
+    fn each_error_reports_its_line() {
+        let ok0 = sample_line(0.0, [0.0, 0.15, 0.0], [0.0, 0.0, 0.0, 1.0]);
+        let ok1 = sample_line(0.1, [0.0, 0.15, 0.0], [0.0, 0.0, 0.0, 1.0]);
+        let header_no_units = r#"{"format":"chahan-recording","version":1,"frame":"world, y up, gravity -y"}"#;
+        let cases: Vec<(String, usize, fn(&K) -> bool)> = vec![
+            (String::new(), 1, |k| matches!(k, K::Empty)),
+            ("\n  \n".into(), 1, |k| matches!(k, K::Empty)),
+            (format!("{ok0}\n{ok1}"), 1, |k| matches!(k, K::MissingHeader)),
+            (HEADER.replace("chahan-recording", "other"), 1, |k| matches!(k, K::UnknownFormat { found } if found == "other")),
+            (HEADER.replace(r#""version":1"#, r#""version":2"#), 1, |k| matches!(k, K::UnsupportedVersion { found } if found == "2")),
+            (HEADER.replace(r#""position":"m""#, r#""position":"mm""#), 1, |k| matches!(k, K::HeaderMismatch { field: "units", .. })),
+            (HEADER.replace("gravity -y", "gravity -z"), 1, |k| matches!(k, K::HeaderMismatch { field: "frame", .. })),
+            (header_no_units.into(), 1, |k| matches!(k, K::MissingField { field: "units" })),
+            (HEADER.replace(r#""version":1"#, r#""version":1,"hz":0"#), 1, |k| matches!(k, K::BadRate { .. })),
+            (HEADER.replace(r#""version":1"#, r#""version":1,"description":5"#), 1, |k| matches!(k, K::WrongType { field: "description", .. })),
+            (HEADER.into(), 2, |k| matches!(k, K::NoSamples)),
+            (with_header("\n\n"), 2, |k| matches!(k, K::NoSamples)),
+            (with_header(&format!("{ok0}\n\n{ok1}\n")), 3, |k| matches!(k, K::BlankLine)),
+            (with_header(&format!("{ok0}\n{}", &ok1[..ok1.len() - 5])), 3, |k| matches!(k, K::Json { .. })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "NaN,"))), 3, |k| matches!(k, K::Json { .. })),
+            (with_header(&format!("{ok0}\n[1,2]")), 3, |k| matches!(k, K::NotAnObject)),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("\"t\"", "\"time\""))), 3, |k| matches!(k, K::MissingField { field: "t" })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[0,0.15]"))), 3, |k| matches!(k, K::WrongType { field: "p", .. })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "\"0.1\","))), 3, |k| matches!(k, K::WrongType { field: "t", .. })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[0,1e300,0]"))), 3, |k| matches!(k, K::OutOfRange { field: "p", .. })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "2e7,"))), 3, |k| matches!(k, K::OutOfRange { field: "t", .. })),
+            (with_header(&ok0.replace("\"t\":0", "\"t\":-0.5")), 2, |k| matches!(k, K::NegativeStartTime { .. })),
+            (with_header(&format!("{ok1}\n{ok0}")), 3, |k| matches!(k, K::TimeNotIncreasing { .. })),
+            (with_header(&format!("{ok0}\n{ok0}")), 3, |k| matches!(k, K::TimeNotIncreasing { .. })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0,0,1]", "[0,0,0,1.01]"))), 3, |k| matches!(k, K::NonUnitQuaternion { .. })),
+            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[2.3,0.15,0]"))), 3, |k| matches!(k, K::PositionJump { .. })),
+        ];
+        for (text, line, is_kind) in cases {
+            let e = error_of(&text);
+            assert_eq!(e.line, line, "wrong line for {e} in\n{text}");
+            assert!(is_kind(&e.kind), "wrong kind {e:?} for\n{text}");
+        }
+    }
+
+    #[test]
+    fn messages_carry_the_numbers() {
+        let s = |t: f64, x: f64| sample_line(t, [x, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]);
+        let lines: Vec<String> = (0..5).map(|k| s(k as f64 * 0.1, 0.0)).collect();
+        let text = with_header(&format!("{}\n{}\n{}\n{}\n{}\n{}", lines[0], lines[1], lines[2], lines[3], s(1.3, 0.0), s(1.2, 0.0)));
+        assert_eq!(error_of(&text).to_string(), "line 7: time goes backwards (1.2 s after 1.3 s)");
+
+        let text = with_header(&format!("{}\n{}", s(0.0, 0.0), s(0.1, 2.3)));
+        assert_eq!(error_of(&text).to_string(), "line 3: jump of 2.300 m in one sample (at most 0.5 m)");
+
+        let text = with_header(&format!("{}\n{}", s(0.0, 0.0), r#"{"t":0.1,"p":[0,0"#));
+        let message = error_of(&text).to_string();
+        assert!(message.starts_with("line 3: malformed JSON at column 17: EOF while parsing"), "{message}");
+    }
+
+    #[test]
+    fn pose_at_interpolates_and_clamps() {
+        let z = Vec3::new(0.0, 0.0, 1.0);
+        let a = PanPose::new(Vec3::new(0.0, 0.15, 0.0), Quat::IDENTITY);
+        let b = PanPose::new(Vec3::new(0.2, 0.15, 0.0), Quat::from_axis_angle(z, 0.4));
+        let c = PanPose::new(Vec3::new(0.2, 0.25, 0.0), Quat::from_axis_angle(z, 0.8));
+        let r = Recording {
+            description: String::new(),
+            samples: vec![
+                Sample { time_s: 1.0, pose: a },
+                Sample { time_s: 2.0, pose: b },
+                Sample { time_s: 4.0, pose: c },
+            ],
+        };
+        assert_eq!(r.duration_s(), 4.0);
+        assert_eq!(r.pose_at(-5.0), a);
+        assert_eq!(r.pose_at(f64::NAN), a);
+        assert_eq!(r.pose_at(1.0), a);
+        assert_eq!(r.pose_at(2.0), b);
+        assert_eq!(r.pose_at(4.0), c);
+        assert_eq!(r.pose_at(9.0), c);
+
+        let mid = r.pose_at(1.5);
+        assert!((mid.position_m - Vec3::new(0.1, 0.15, 0.0)).length() < 1e-15);
+        let expected = Quat::from_axis_angle(z, 0.2);
+        assert!((mid.orientation.dot(expected) - 1.0).abs() < 1e-12);
+
+        let quarter = r.pose_at(2.5);
+        assert!((quarter.position_m - Vec3::new(0.2, 0.175, 0.0)).length() < 1e-15);
+        assert!((quarter.orientation.norm() - 1.0).abs() < 1e-15);
+
+        let empty = Recording { description: String::new(), samples: Vec::new() };
+        assert_eq!(empty.pose_at(1.0), PanPose::default());
+        assert_eq!(empty.duration_s(), 0.0);
+    }
+
+    #[test]
+    fn from_fn_samples_on_the_grid() {
+        let r = Recording::from_fn("grid", 120.0, 2.0, |t| {
+            PanPose::new(Vec3::new(0.01 * t, 0.15, 0.0), Quat::IDENTITY)
+        });
+        assert_eq!(r.samples.len(), 241);
+        assert_eq!(r.samples[120].time_s, 1.0);
+        assert_eq!(r.duration_s(), 2.0);
+        assert_eq!(parse(&r.to_jsonl()), Ok(r));
+    }
+
+    #[test]
+    fn parser_never_panics_on_truncated_prefixes() {
+        // Small, as the loop is quadratic in the file's length.
+        let text = awkward_recording(8).to_jsonl();
+        let mut rejected = 0;
+        for end in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
+            let prefix = &text[..end];
+            match parse(prefix) {
+                Ok(r) => assert!(!r.samples.is_empty()),
+                Err(e) => {
+                    rejected += 1;
+                    assert!(e.line >= 1 && e.line <= prefix.lines().count().max(1) + 1, "{e}");
+                }
+            }
+        }
+        assert!(rejected > 0);
+    }
+
+    #[test]
+    fn parser_never_panics_on_odd_input() {
+        for text in [
+            "\u{feff}",
+            "\u{0}",
+            "{}",
+            "[]",
+            "\"x\"",
+            "nul",
+            &"[".repeat(10_000),
+            &format!("{HEADER}\n{}", "{\"t\":".repeat(1_000)),
+            &format!("{HEADER}\n{{\"t\":1e999,\"p\":[0,0,0],\"q\":[0,0,0,1]}}"),
+            &format!("{HEADER}\n{{\"t\":0,\"p\":[0,0,0],\"q\":[1e200,1e200,0,1]}}"),
+            &format!("{HEADER}\n{{\"t\":0,\"p\":[0,0,0],\"q\":[0,0,0,0]}}"),
+            &format!("{HEADER}\n{{\"t\":18446744073709551616,\"p\":[0,0,0],\"q\":[0,0,0,1]}}"),
+        ] {
+            let _ = parse(text);
+        }
+    }
+}

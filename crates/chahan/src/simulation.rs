@@ -1,0 +1,531 @@
+//! One simulation: a pan of rice, the plate and the counter, stepped by [`Simulation::step`],
+//! which calls the stages of the model in order.
+
+use core::fmt;
+
+use crate::container::{Container, ContainerError};
+use crate::deformation_surface::{self, Surface};
+use crate::existence_probability::{self, DrawSettings};
+use crate::free_fall::{Bodies, FreeFall};
+use crate::heap::Heap;
+use crate::kinematics::{Kinematics, PanMotion};
+use crate::lattice::{Lattice, LatticeError, LatticeSpec};
+use crate::lattice_only;
+use crate::math::{Quat, Vec3};
+use crate::params::{Model, Params};
+use crate::pose::PanPose;
+use crate::repose_collapse;
+use crate::spill_boundary::{self, BoundaryA};
+use crate::volume_correction;
+use crate::wall_reaction;
+
+/// Piling the push may cause beyond the repose slope, as a slope: absorbs the second-order
+/// hump the half-ellipse itself makes on an open floor.
+const PILE_SLACK: f64 = 0.05;
+
+/// The kitchen around the pan: where the plate and the counter are.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// World y of the counter top, m.
+    pub counter_height_m: f64,
+    /// Counter area covered by its lattice (x, z sizes, m), centred under the pan's rest pose.
+    pub counter_size_m: [f64; 2],
+    /// Spacing of the counter's lattice, m.
+    pub counter_spacing_m: f64,
+    /// Plate floor centre in the world, m.
+    pub plate_position_m: Vec3,
+    /// Rings of the plate's ring lattice.
+    pub plate_rings: u32,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            counter_height_m: 0.0,
+            counter_size_m: [1.2, 0.8],
+            counter_spacing_m: 0.02,
+            plate_position_m: Vec3::new(0.25, 0.012, 0.0),
+            plate_rings: 12,
+        }
+    }
+}
+
+/// Everything that defines a run (with the seed and a recording, it reproduces it exactly).
+#[derive(Clone, Debug)]
+pub struct SimConfig {
+    pub container: Container,
+    pub lattice: LatticeSpec,
+    pub model: Model,
+    pub params: Params,
+    pub seed: u64,
+    /// Rice in the pan at the start, m³, spread evenly over the floor.
+    pub volume_m3: f64,
+    pub scene: Scene,
+    /// The pan's pose at the start (at rest), world.
+    pub initial_pose: PanPose,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            container: Container::round_pan(),
+            lattice: LatticeSpec::Ring { rings: 10 },
+            model: Model::Thesis,
+            params: Params::default(),
+            seed: 1,
+            volume_m3: 0.0008,
+            scene: Scene::default(),
+            initial_pose: PanPose::new(Vec3::new(0.0, 0.15, 0.0), Quat::IDENTITY),
+        }
+    }
+}
+
+/// Why a simulation could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConfigError {
+    Container(ContainerError),
+    Lattice(LatticeError),
+    Param(String),
+    Volume(f64),
+}
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigError::Container(e) => write!(f, "{e}"),
+            ConfigError::Lattice(e) => write!(f, "{e}"),
+            ConfigError::Param(e) => write!(f, "{e}"),
+            ConfigError::Volume(v) => write!(f, "rice volume {v} m³ must be finite and between 0 and the pan's volume to the rim"),
+        }
+    }
+}
+impl std::error::Error for ConfigError {}
+
+/// Why a step was refused (the state is left as it was).
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    TimeStep(f64),
+    Position([f64; 3]),
+    Orientation([f64; 4]),
+    Heights(String),
+}
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::TimeStep(dt) => write!(f, "time step {dt} s must be finite and in (0, 0.1]"),
+            StepError::Position(p) => write!(f, "pan position {p:?} m must be finite and within 1000 m"),
+            StepError::Orientation(q) => write!(f, "pan orientation {q:?} is not a unit quaternion (norm must be within 0.5..2 and finite)"),
+            StepError::Heights(s) => write!(f, "{s}"),
+        }
+    }
+}
+impl std::error::Error for StepError {}
+
+/// Volumes of rice, m³. `pan + air + plate + counter = initial` to rounding.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Volumes {
+    pub initial_m3: f64,
+    /// In the pan's heightfield.
+    pub pan_m3: f64,
+    /// In free-fall particles, plus what waits at the spill boundary to become one.
+    pub air_m3: f64,
+    pub plate_m3: f64,
+    pub counter_m3: f64,
+}
+
+impl Volumes {
+    pub fn landed_m3(&self) -> f64 {
+        self.plate_m3 + self.counter_m3
+    }
+    /// |pan + air + landed − initial| / initial.
+    pub fn closure_rel_error(&self) -> f64 {
+        let total = self.pan_m3 + self.air_m3 + self.plate_m3 + self.counter_m3;
+        if self.initial_m3 > 0.0 { (total - self.initial_m3).abs() / self.initial_m3 } else { total.abs() }
+    }
+}
+
+/// What the last step did, for HUDs, tests and plots.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Semi-major radius of the surface after the wall took its share, m (2.11).
+    pub semi_major_m: f64,
+    /// Height of the surface, m (2.12).
+    pub surface_height_m: f64,
+    /// Fraction of the wanted motion the wall refused (0 free, 1 at rest on the wall).
+    pub wall_share: f64,
+    /// Group sliding speed, m/s (thesis model).
+    pub slide_speed_m_s: f64,
+    /// Distance the centroid moved this step, m.
+    pub centroid_shift_m: f64,
+    /// Tilt `β` of the effective gravity from the floor normal, rad.
+    pub tilt_rad: f64,
+    pub collapse_sweeps: u32,
+    /// Rice that crossed the spill boundary this step, m³.
+    pub spilled_m3: f64,
+}
+
+/// A running simulation.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    config: SimConfig,
+    pan: Heap,
+    plate: Heap,
+    counter: Heap,
+    plate_pose: PanPose,
+    counter_pose: PanPose,
+    kinematics: Kinematics,
+    /// Low-passed force for boundary A, pan frame, m/s².
+    spill_force_m_s2: Vec3,
+    /// Sliding velocity of the group over the floor, pan frame (x, z), m/s.
+    slide_velocity_m_s: [f64; 2],
+    sliding: bool,
+    free_fall: FreeFall,
+    /// Rice the pan's heightfield should hold, m³ (target of the volume correction).
+    pan_volume_m3: f64,
+    initial_volume_m3: f64,
+    step_index: u64,
+    time_s: f64,
+    stats: StepStats,
+}
+
+impl Simulation {
+    pub fn new(config: SimConfig) -> Result<Simulation, ConfigError> {
+        config.params.validate().map_err(ConfigError::Param)?;
+        let lattice = Lattice::new(&config.container, config.lattice).map_err(ConfigError::Lattice)?;
+        let capacity = config.container.area_m2() * config.container.wall_height_m().max(0.01);
+        if !config.volume_m3.is_finite() || config.volume_m3 < 0.0 || config.volume_m3 > capacity {
+            return Err(ConfigError::Volume(config.volume_m3));
+        }
+        if !config.initial_pose.position_m.is_finite() || !config.initial_pose.orientation.is_finite() {
+            return Err(ConfigError::Param("initial pose must be finite".into()));
+        }
+        let plate_c = Container::plate();
+        let plate_l = Lattice::new(&plate_c, LatticeSpec::Ring { rings: config.scene.plate_rings }).map_err(ConfigError::Lattice)?;
+        let [cx, cz] = config.scene.counter_size_m;
+        let counter_c = Container::new(&[[-cx / 2.0, -cz / 2.0], [cx / 2.0, -cz / 2.0], [cx / 2.0, cz / 2.0], [-cx / 2.0, cz / 2.0]], 0.0).map_err(ConfigError::Container)?;
+        let counter_l = Lattice::new(&counter_c, LatticeSpec::Square { spacing_m: config.scene.counter_spacing_m }).map_err(ConfigError::Lattice)?;
+        let mut pan = Heap::new(config.container.clone(), lattice);
+        let even = config.volume_m3 / (pan.lattice.cell_area_m2 * pan.lattice.len() as f64);
+        pan.height_m.iter_mut().for_each(|f| *f = even);
+        pan.previous_height_m.clone_from(&pan.height_m);
+        let initial = pan.volume_m3();
+        let pose = PanPose { position_m: config.initial_pose.position_m, orientation: config.initial_pose.orientation.normalized() };
+        let kinematics = Kinematics::at_rest(pose, config.params.gravity_m_s2);
+        let spill_force = kinematics.motion().origin_force_pan_m_s2;
+        let mut sim = Simulation {
+            plate_pose: PanPose::new(config.scene.plate_position_m, Quat::IDENTITY),
+            counter_pose: PanPose::new(Vec3::new(0.0, config.scene.counter_height_m, 0.0), Quat::IDENTITY),
+            plate: Heap::new(plate_c, plate_l),
+            counter: Heap::new(counter_c, counter_l),
+            pan,
+            kinematics,
+            spill_force_m_s2: spill_force,
+            slide_velocity_m_s: [0.0; 2],
+            sliding: false,
+            free_fall: FreeFall::default(),
+            pan_volume_m3: initial,
+            initial_volume_m3: initial,
+            step_index: 0,
+            time_s: 0.0,
+            stats: StepStats::default(),
+            config,
+        };
+        sim.draw();
+        Ok(sim)
+    }
+
+    /// Replaces the pan's heights (m, one per lattice point), e.g. to start from a heap.
+    /// Refuses a wrong length, negative or non-finite heights; the rice in the pan becomes the
+    /// new initial volume (everything else is emptied).
+    pub fn set_pan_heights(&mut self, heights_m: &[f64]) -> Result<(), StepError> {
+        if heights_m.len() != self.pan.lattice.len() {
+            return Err(StepError::Heights(format!("{} heights given for {} lattice points", heights_m.len(), self.pan.lattice.len())));
+        }
+        if let Some(i) = heights_m.iter().position(|f| !f.is_finite() || *f < 0.0) {
+            return Err(StepError::Heights(format!("height {} at point {i} must be finite and ≥ 0", heights_m[i])));
+        }
+        self.pan.height_m.copy_from_slice(heights_m);
+        self.pan.previous_height_m.copy_from_slice(heights_m);
+        self.plate.height_m.iter_mut().for_each(|f| *f = 0.0);
+        self.counter.height_m.iter_mut().for_each(|f| *f = 0.0);
+        self.pan.spill_carry_m3.iter_mut().for_each(|c| *c = 0.0);
+        self.free_fall = FreeFall::default();
+        self.pan_volume_m3 = self.pan.volume_m3();
+        self.initial_volume_m3 = self.pan_volume_m3;
+        self.draw();
+        Ok(())
+    }
+
+    /// Puts the pan at `pose`, at rest, without stepping (no acceleration is felt).
+    pub fn teleport(&mut self, pose: PanPose) -> Result<(), StepError> {
+        let pose = validate_pose(pose)?;
+        self.kinematics = Kinematics::at_rest(pose, self.config.params.gravity_m_s2);
+        self.spill_force_m_s2 = self.kinematics.motion().origin_force_pan_m_s2;
+        Ok(())
+    }
+
+    /// Advances the simulation by `dt_s` seconds, the pan ending the step at `pose`.
+    pub fn step(&mut self, dt_s: f64, pose: PanPose) -> Result<&StepStats, StepError> {
+        if !dt_s.is_finite() || dt_s <= 0.0 || dt_s > 0.1 {
+            return Err(StepError::TimeStep(dt_s));
+        }
+        let pose = validate_pose(pose)?;
+        let p = self.config.params.clone();
+        self.pan.previous_height_m.copy_from_slice(&self.pan.height_m);
+        self.stats = StepStats::default();
+
+        // Motion → force (pan frame).
+        let motion = *self.kinematics.update(dt_s, pose, p.kinematics_filter_s);
+        let k = if p.spill_filter_s > 0.0 { 1.0 - libm::exp(-dt_s / p.spill_filter_s) } else { 1.0 };
+        self.spill_force_m_s2 = self.spill_force_m_s2 + (motion.origin_force_pan_m_s2 - self.spill_force_m_s2) * k;
+
+        // Lattice model (2.1–2.17), then the repose collapse.
+        let group = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
+        let force = motion.force_at(Vec3::new(group.centroid_m[0], 0.0, group.centroid_m[1]));
+        self.stats.tilt_rad = libm::atan2(libm::hypot(force.x, force.z), -force.y);
+        if group.volume_m3 > 0.0 {
+            let surface = match self.config.model {
+                Model::ThesisStrict => self.printed_surface(&group, force, dt_s),
+                Model::Thesis | Model::LatticeOnly => self.sliding_surface(&group, force, dt_s),
+            };
+            if let Some((surface, added)) = surface {
+                volume_correction::add_and_correct(&self.pan.lattice, &mut self.pan.height_m, &surface, group.volume_m3, added, self.pan_volume_m3);
+            }
+        }
+        if self.config.model != Model::ThesisStrict {
+            let tol = p.collapse_tolerance_fraction * self.pan.lattice.spacing_m;
+            let c = repose_collapse::collapse(&self.pan.lattice, &mut self.pan.height_m, force, p.repose_angle_rad, tol, p.collapse_max_sweeps);
+            self.stats.collapse_sweeps = c.sweeps;
+        }
+
+        // Spill (3.4–3.12) and free fall.
+        if self.config.model == Model::LatticeOnly {
+            lattice_only::gather_thin_layers(&self.pan.lattice, &mut self.pan.height_m);
+        } else {
+            let a = spill_boundary::boundary_a(&self.pan.container, self.spill_force_m_s2, p.repose_angle_rad);
+            spill_boundary::spill_boundary(&self.pan.container, &self.pan.lattice, &a, p.repose_angle_rad, &mut self.pan.spill_boundary_m);
+            let spilled = spill_boundary::spill(&self.pan.lattice, &mut self.pan.height_m, &self.pan.spill_boundary_m, &mut self.pan.spill_carry_m3);
+            self.pan_volume_m3 -= spilled;
+            self.stats.spilled_m3 = spilled;
+            self.free_fall_stage(dt_s, &motion, &a);
+        }
+
+        // Landed rice piles at its angle of repose on the plate and the counter.
+        self.settle_landed();
+
+        self.step_index += 1;
+        self.time_s += dt_s;
+        self.draw();
+        Ok(&self.stats)
+    }
+
+    /// The thesis model's deformation surface: the group slides (static friction to start,
+    /// kinetic friction while moving, 2.12's `F'_s`, `F'_k`), and the surface moves its
+    /// centroid by the sliding distance this step, no further than the wall allows.
+    fn sliding_surface(&mut self, group: &deformation_surface::GroupMoments, force: Vec3, dt_s: f64) -> Option<(Surface, f64)> {
+        let p = &self.config.params;
+        let press = -force.y; // normal part: presses the rice onto the floor
+        let drive = [force.x, force.z];
+        let drive_len = libm::hypot(drive[0], drive[1]);
+        let (static_limit, kinetic) = (p.mu_static * press.max(0.0), p.mu_kinetic * press.max(0.0));
+        if !self.sliding && drive_len > static_limit {
+            self.sliding = true;
+        }
+        let mut u = self.slide_velocity_m_s;
+        if self.sliding {
+            u = [u[0] + drive[0] * dt_s, u[1] + drive[1] * dt_s];
+            let speed = libm::hypot(u[0], u[1]);
+            let brake = kinetic * dt_s;
+            if speed <= brake {
+                u = [0.0, 0.0];
+                self.sliding = drive_len > static_limit;
+            } else {
+                let s = (speed - brake) / speed;
+                u = [u[0] * s, u[1] * s];
+            }
+        } else {
+            u = [0.0, 0.0];
+        }
+        let speed = libm::hypot(u[0], u[1]);
+        self.slide_velocity_m_s = u;
+        if speed <= 0.0 {
+            return None;
+        }
+        let dir = [u[0] / speed, u[1] / speed];
+        let reaction = wall_reaction::pressed_contact(&self.pan.lattice, &self.pan.height_m, group.volume_m3, dir, p.wall_gain, p.reach_m);
+        let a = wall_reaction::semi_major_radius(p.reach_m, reaction);
+        if a <= 0.0 {
+            self.slide_velocity_m_s = [0.0, 0.0];
+            self.stats.wall_share = 1.0;
+            return None;
+        }
+        let mut surface = Surface {
+            direction: dir,
+            position_m: [group.centroid_m[0] + dir[0] * a, group.centroid_m[1] + dir[1] * a],
+            semi_major_m: a,
+            height_m: 0.0,
+            half_length_m: 0.5 * p.cylinder_length_m,
+            plate_fraction: p.plate_fraction,
+            plate_reach_m: p.reach_m,
+        };
+        let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
+        let tilt = libm::atan2(libm::hypot(force.x, force.z), press);
+        let pile_slope = libm::tan((tilt - p.repose_angle_rad).clamp(0.0, 1.4)) + PILE_SLACK;
+        let (b, lambda) = deformation_surface::plan(group, &sm, &surface, speed * dt_s, pile_slope);
+        // The plate never stands taller than H_m (3.3.2).
+        if b * surface.plate_fraction > self.pan.lattice.spacing_m {
+            surface.plate_fraction = self.pan.lattice.spacing_m / b;
+        }
+        surface.height_m = b;
+        self.slide_velocity_m_s = [u[0] * lambda, u[1] * lambda];
+        self.stats.semi_major_m = a * lambda;
+        self.stats.surface_height_m = b;
+        self.stats.wall_share = 1.0 - lambda;
+        self.stats.slide_speed_m_s = speed * lambda;
+        if b <= 0.0 {
+            return None;
+        }
+        let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
+        self.stats.centroid_shift_m = deformation_surface::effect(group, &sm, &surface, b).shift_m;
+        Some((surface, b * sm.volume_m2))
+    }
+
+    /// The equations as printed: `a` from 2.6–2.11 with all wall contact, `b` from 2.12.
+    fn printed_surface(&mut self, group: &deformation_surface::GroupMoments, force: Vec3, dt_s: f64) -> Option<(Surface, f64)> {
+        let p = &self.config.params;
+        let press = (-force.y).max(0.0);
+        let f_len = libm::hypot(force.x, force.z);
+        if f_len <= 0.0 || f_len < p.mu_static * press {
+            return None; // 2.12: b = 0 below static friction
+        }
+        let alpha = libm::atan2(force.z, force.x); // 2.3
+        let dir = [libm::cos(alpha), libm::sin(alpha)]; // 2.4
+        let reaction = wall_reaction::printed(&self.pan.lattice, &self.pan.height_m, group.volume_m3, dir, p.wall_gain, p.reach_m);
+        let a = wall_reaction::semi_major_radius(p.reach_m, reaction); // 2.11
+        let b = p.strict_height_gain * (f_len - p.mu_kinetic * press) * libm::sqrt(group.volume_m3) * dt_s; // 2.12
+        self.stats.semi_major_m = a;
+        self.stats.surface_height_m = b;
+        if a <= 0.0 || b <= 0.0 {
+            return None;
+        }
+        let surface = Surface {
+            direction: dir,
+            position_m: [group.centroid_m[0] + dir[0] * a, group.centroid_m[1] + dir[1] * a], // 2.5
+            semi_major_m: a,
+            height_m: b,
+            half_length_m: 0.5 * p.cylinder_length_m,
+            plate_fraction: 0.0,
+            plate_reach_m: 0.0,
+        };
+        let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
+        self.stats.centroid_shift_m = deformation_surface::effect(group, &sm, &surface, b).shift_m;
+        Some((surface, b * sm.volume_m2))
+    }
+
+    fn free_fall_stage(&mut self, dt_s: f64, motion: &PanMotion, a: &BoundaryA) {
+        let p = &self.config.params;
+        self.free_fall.emit(&mut self.pan, motion, a, p.repose_angle_rad, p.rim_run_speed_m_s, p.particle_capacity, p.max_clump, self.config.seed, self.step_index.wrapping_mul(4) + 3);
+        let landed = self.free_fall.advance(
+            dt_s,
+            p.gravity_m_s2,
+            motion,
+            Bodies { pan: &mut self.pan, plate: &mut self.plate, plate_pose: &self.plate_pose, counter: &mut self.counter, counter_pose: &self.counter_pose },
+        );
+        self.pan_volume_m3 += landed.pan_m3;
+    }
+
+    fn settle_landed(&mut self) {
+        let p = &self.config.params;
+        let down = Vec3::new(0.0, -p.gravity_m_s2, 0.0);
+        for heap in [&mut self.plate, &mut self.counter] {
+            if heap.disturbed {
+                let tol = p.collapse_tolerance_fraction * heap.lattice.spacing_m;
+                let c = repose_collapse::collapse(&heap.lattice, &mut heap.height_m, down, p.repose_angle_rad, tol, p.collapse_max_sweeps);
+                heap.disturbed = c.residual_m > tol;
+            }
+        }
+    }
+
+    fn draw(&mut self) {
+        let p = &self.config.params;
+        let dt = if self.time_s > 0.0 && self.step_index > 0 { self.time_s / self.step_index as f64 } else { existence_probability::REFERENCE_FRAME_S };
+        let seed = self.config.seed;
+        let base = self.step_index.wrapping_mul(4);
+        if self.config.model == Model::LatticeOnly {
+            existence_probability::draw_mesh_only(&mut self.pan);
+        } else {
+            let s = DrawSettings { seed, stream: base, dt_s: dt, stillness_m: p.stillness_fraction * self.pan.lattice.spacing_m };
+            existence_probability::draw(&mut self.pan, &s);
+        }
+        for (k, heap) in [&mut self.plate, &mut self.counter].into_iter().enumerate() {
+            let s = DrawSettings { seed, stream: base + 1 + k as u64, dt_s: dt, stillness_m: p.stillness_fraction * heap.lattice.spacing_m };
+            existence_probability::draw(heap, &s);
+            heap.previous_height_m.copy_from_slice(&heap.height_m);
+        }
+    }
+
+    pub fn volumes(&self) -> Volumes {
+        Volumes {
+            initial_m3: self.initial_volume_m3,
+            pan_m3: self.pan.volume_m3(),
+            air_m3: self.free_fall.volume_m3() + self.pan.carry_m3(),
+            plate_m3: self.plate.volume_m3(),
+            counter_m3: self.counter.volume_m3(),
+        }
+    }
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+    pub fn pan(&self) -> &Heap {
+        &self.pan
+    }
+    pub fn plate(&self) -> &Heap {
+        &self.plate
+    }
+    pub fn counter(&self) -> &Heap {
+        &self.counter
+    }
+    pub fn plate_pose(&self) -> &PanPose {
+        &self.plate_pose
+    }
+    pub fn counter_pose(&self) -> &PanPose {
+        &self.counter_pose
+    }
+    pub fn free_fall(&self) -> &FreeFall {
+        &self.free_fall
+    }
+    pub fn motion(&self) -> &PanMotion {
+        self.kinematics.motion()
+    }
+    pub fn stats(&self) -> &StepStats {
+        &self.stats
+    }
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+    pub fn step_count(&self) -> u64 {
+        self.step_index
+    }
+    /// Changes the angle of repose, rad; refused (with the reason) outside 1°–80°.
+    pub fn set_repose_angle(&mut self, rad: f64) -> Result<(), String> {
+        self.set_params(Params { repose_angle_rad: rad, ..self.config.params.clone() })
+    }
+    /// Replaces every parameter at once; refused (with the reason) if any is invalid.
+    pub fn set_params(&mut self, params: Params) -> Result<(), String> {
+        params.validate()?;
+        self.config.params = params;
+        Ok(())
+    }
+}
+
+fn validate_pose(pose: PanPose) -> Result<PanPose, StepError> {
+    let p = pose.position_m;
+    if !p.is_finite() || p.length() > 1000.0 {
+        return Err(StepError::Position(p.to_array()));
+    }
+    let q = pose.orientation;
+    let n = q.norm();
+    if !q.is_finite() || !(0.5..=2.0).contains(&n) {
+        return Err(StepError::Orientation(q.to_array()));
+    }
+    Ok(PanPose { position_m: p, orientation: q.normalized() })
+}

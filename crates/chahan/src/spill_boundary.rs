@@ -1,0 +1,191 @@
+//! Spill boundaries (3.4–3.12): boundary A (the whole group forced out over the lowest rim),
+//! boundary B (closed inside the container), the spill boundary `K = min(A, B)`, the
+//! particle-conversion boundary `M = K − H_m`, and the spill itself: what stands above `K`
+//! leaves the heightfield, to become free-fall particles.
+
+use crate::container::Container;
+use crate::lattice::Lattice;
+use crate::math::Vec3;
+
+/// Boundary A's plane for one force: through the top of the lowest rim edge, at `θ` to the
+/// effective horizontal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundaryA {
+    /// Index of the lowest rim edge (midpoint lowest along the effective gravity).
+    pub lowest_edge: usize,
+    /// `tan(θ − β)` of 3.6, or −∞ when `θ − β` is at or past −90° (the pan has turned over).
+    pub slope: f64,
+    /// Tilt of the effective gravity from the floor normal, `β` (3.5, reading), rad.
+    pub tilt_rad: f64,
+}
+
+/// Picks the lowest rim and the slope of 3.6 for `force` (per unit mass, pan frame).
+pub fn boundary_a(container: &Container, force: Vec3, repose_angle_rad: f64) -> BoundaryA {
+    let in_plane = libm::hypot(force.x, force.z);
+    let tilt = libm::atan2(in_plane, -force.y); // β ∈ [0, π]
+    let mut lowest = (0, f64::NEG_INFINITY);
+    for (k, e) in container.edges().iter().enumerate() {
+        let m = e.midpoint();
+        let depth = m[0] * force.x + m[1] * force.z; // larger = further down the force
+        if depth > lowest.1 + 1e-15 {
+            lowest = (k, depth);
+        }
+    }
+    let angle = repose_angle_rad - tilt;
+    let slope = if angle <= -core::f64::consts::FRAC_PI_2 + 1e-9 { f64::NEG_INFINITY } else { libm::tan(angle) };
+    BoundaryA { lowest_edge: lowest.0, slope, tilt_rad: tilt }
+}
+
+/// `A_ij = L_ij tan(θ − β) + K_S` (3.4–3.6), m.
+#[inline]
+pub fn height_a(container: &Container, a: &BoundaryA, x: f64, z: f64) -> f64 {
+    if a.slope == f64::NEG_INFINITY {
+        return f64::NEG_INFINITY;
+    }
+    let l = container.edges()[a.lowest_edge].inside_distance(x, z).max(0.0); // 3.4
+    l * a.slope + container.wall_height_m()
+}
+
+/// `B_ij = D_ij tan θ + K_S` (3.7, 3.8 with `L_ij` read as `D_ij`), m.
+#[inline]
+pub fn height_b(edge_distance_m: f64, tan_theta: f64, wall_height_m: f64) -> f64 {
+    edge_distance_m.max(0.0) * tan_theta + wall_height_m
+}
+
+/// Writes `K_ij = min(A_ij, B_ij)` (3.9) for every point.
+pub fn spill_boundary(container: &Container, lattice: &Lattice, a: &BoundaryA, repose_angle_rad: f64, out_m: &mut [f64]) {
+    let tan_theta = libm::tan(repose_angle_rad);
+    let k_s = container.wall_height_m();
+    for i in 0..lattice.len() {
+        let ha = height_a(container, a, lattice.x[i], lattice.z[i]);
+        let hb = height_b(lattice.edge_distance_m[i], tan_theta, k_s);
+        out_m[i] = if ha < hb { ha } else { hb };
+    }
+}
+
+/// The spill (3.11, 3.12): `O_ij = f − K_ij` where `f > K_ij` leaves the heightfield and is
+/// added to the point's carry (m³) for the free-fall stage. Returns `A Σ O_ij`, m³.
+pub fn spill(lattice: &Lattice, height_m: &mut [f64], boundary_m: &[f64], carry_m3: &mut [f64]) -> f64 {
+    let area = lattice.cell_area_m2;
+    let mut spilled = 0.0;
+    for i in 0..height_m.len() {
+        let k = boundary_m[i].max(0.0);
+        let f = height_m[i];
+        if f > k {
+            let o = f - k; // 3.11
+            height_m[i] = k;
+            carry_m3[i] += o * area;
+            spilled += o * area;
+        }
+    }
+    spilled
+}
+
+/// The most rice the container holds under `K = min(A, B)` when tilted by `tilt_rad` (pan at
+/// rest, so `β` is the tilt), m³: `∫ max(0, min(A, B)) dA` over the floor, by midpoint
+/// quadrature on a square grid of `resolution_m`.
+pub fn capacity_m3(container: &Container, repose_angle_rad: f64, tilt_rad: f64, resolution_m: f64) -> f64 {
+    let force = Vec3::new(libm::sin(tilt_rad), -libm::cos(tilt_rad), 0.0);
+    let a = boundary_a(container, force, repose_angle_rad);
+    let tan_theta = libm::tan(repose_angle_rad);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for v in container.vertices() {
+        lo = [lo[0].min(v[0]), lo[1].min(v[1])];
+        hi = [hi[0].max(v[0]), hi[1].max(v[1])];
+    }
+    let mut sum = 0.0;
+    let mut x = lo[0] + resolution_m * 0.5;
+    while x < hi[0] {
+        let mut z = lo[1] + resolution_m * 0.5;
+        while z < hi[1] {
+            let d = container.inside_distance(x, z);
+            if d >= 0.0 {
+                let k = height_a(container, &a, x, z).min(height_b(d, tan_theta, container.wall_height_m()));
+                sum += k.max(0.0);
+            }
+            z += resolution_m;
+        }
+        x += resolution_m;
+    }
+    sum * resolution_m * resolution_m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tilted(deg: f64) -> Vec3 {
+        let t = deg.to_radians();
+        Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0)
+    }
+
+    #[test]
+    fn boundary_a_matches_3_6_by_hand() {
+        let tray = Container::square_tray(); // ±0.15 m, K_S 0.04 m
+        let theta = 35f64.to_radians();
+        let a = boundary_a(&tray, tilted(20.0), theta);
+        assert_eq!(tray.edges()[a.lowest_edge].normal, [1.0, 0.0]);
+        assert!((a.tilt_rad - 20f64.to_radians()).abs() < 1e-12);
+        // point at x = 0.05: L = 0.10, A = 0.10 tan 15° + 0.04
+        let expected = 0.10 * 15f64.to_radians().tan() + 0.04;
+        assert!((height_a(&tray, &a, 0.05, 0.02) - expected).abs() < 1e-12);
+        // past the angle of repose A falls below the rim towards the inside
+        let a = boundary_a(&tray, tilted(50.0), theta);
+        assert!(height_a(&tray, &a, 0.05, 0.0) < 0.04);
+        // turned over: everything spills
+        let a = boundary_a(&tray, tilted(130.0), theta);
+        assert_eq!(height_a(&tray, &a, 0.0, 0.0), f64::NEG_INFINITY);
+    }
+
+    #[test]
+    fn boundary_b_and_k_and_m_match_3_8_3_9_3_10_by_hand() {
+        let theta = 35f64.to_radians();
+        let b = height_b(0.03, theta.tan(), 0.064);
+        assert!((b - (0.03 * 0.7002075382097097 + 0.064)).abs() < 1e-12);
+        let pan = Container::round_pan();
+        let l = Lattice::new(&pan, crate::lattice::LatticeSpec::Ring { rings: 10 }).unwrap();
+        let mut k = vec![0.0; l.len()];
+        let a = boundary_a(&pan, tilted(10.0), theta);
+        spill_boundary(&pan, &l, &a, theta, &mut k);
+        for i in 0..l.len() {
+            let ha = height_a(&pan, &a, l.x[i], l.z[i]);
+            let hb = height_b(l.edge_distance_m[i], theta.tan(), 0.064);
+            assert_eq!(k[i], ha.min(hb)); // 3.9
+            assert!(k[i] >= 0.064 - 1e-12, "below the angle of repose nothing inside is under the rim");
+        }
+        let m0 = k[0] - l.spacing_m; // 3.10
+        assert!(m0 < k[0]);
+    }
+
+    #[test]
+    fn spill_removes_only_what_stands_above_k() {
+        let l = Lattice::new(&Container::round_pan(), crate::lattice::LatticeSpec::Ring { rings: 4 }).unwrap();
+        let mut h = vec![0.05; l.len()];
+        let mut k = vec![0.1; l.len()];
+        k[2] = 0.03;
+        let mut carry = vec![0.0; l.len()];
+        let out = spill(&l, &mut h, &k, &mut carry);
+        assert_eq!(h[2], 0.03);
+        assert!((out - 0.02 * l.cell_area_m2).abs() < 1e-18);
+        assert_eq!(carry[2], out);
+        assert_eq!(h[1], 0.05);
+    }
+
+    #[test]
+    fn capacity_of_a_level_tray_is_the_volume_under_boundary_b() {
+        let tray = Container::square_tray();
+        let theta = 35f64.to_radians();
+        // Level: K = min(A, B); A ≥ B nowhere below it... both ≥ K_S; a pyramid on the walls.
+        let cap = capacity_m3(&tray, theta, 0.0, 0.001);
+        let walls = 0.3 * 0.3 * 0.04;
+        assert!(cap > walls);
+        // Past the angle of repose the capacity falls, and at 90° + θ it is gone.
+        let c40 = capacity_m3(&tray, theta, 40f64.to_radians(), 0.001);
+        let c60 = capacity_m3(&tray, theta, 60f64.to_radians(), 0.001);
+        assert!(c40 > c60 && c60 > 0.0);
+        assert_eq!(capacity_m3(&tray, theta, 130f64.to_radians(), 0.002), 0.0);
+        // 60°: A = 0.04 − L tan 25°, zero at L = 0.0858 m; a wedge 0.3 m wide.
+        let wedge = 0.5 * 0.04 * (0.04 / 25f64.to_radians().tan()) * 0.3;
+        assert!((c60 / wedge - 1.0).abs() < 0.02, "{c60} vs {wedge}");
+    }
+}

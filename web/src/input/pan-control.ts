@@ -1,0 +1,92 @@
+/**
+ * PanControl: the one piece of state every input device writes to.
+ *
+ * Devices (keyboard, pointer, gamepad, phone orientation, XR controller, recording replay) only
+ * set targets here from their event handlers or per-frame polls. The frame function hands the
+ * control to a PanDriver once per simulation step, which turns targets into a physically
+ * plausible pose (rate-limited, smoothed) for the model. No device talks to the model.
+ *
+ * Angles are right-handed rotations about world axes, radians: tiltZ < 0 lowers the pan's +x
+ * side (toward the plate, the shipped recordings' positive "tilt"); tiltX < 0 lowers the far
+ * (−z) side.
+ */
+import type { Pose, Vec3 } from '../wasm/chahan';
+
+/** Where the pan's floor centre rests, sim world m (counter top at y = 0). */
+export const PAN_REST_POSITION: Vec3 = [0, 0.15, 0];
+
+/** Hard limits: beyond them the user input is clamped, not rejected. */
+export const LIMITS = {
+  /** ~115°: past vertical, so that all rice can be poured out. */
+  maxTilt: 2.0,
+  offsetMin: [-0.3, -0.12, -0.25] as Vec3,
+  offsetMax: [0.3, 0.35, 0.25] as Vec3,
+};
+
+export type DeviceName = 'keyboard' | 'pointer' | 'gamepad' | 'phone' | 'xr' | 'replay' | 'none';
+
+export class PanControl {
+  /** Target tilt about world x, rad. */
+  tiltX = 0;
+  /** Target tilt about world z, rad. */
+  tiltZ = 0;
+  /** Target offset of the floor centre from PAN_REST_POSITION, m. */
+  offset: Vec3 = [0, 0, 0];
+  /** Shake amount 0..1 (tossing: a fast back-and-forth flick). */
+  shake = 0;
+  /**
+   * A full 6-DoF target pose (sim world), set by devices that track the hand itself (XR grip)
+   * or by a replayed recording. While set it replaces tilt/offset/shake.
+   */
+  absolute: Pose | null = null;
+  /** The device that wrote last, for the HUD and the study log. */
+  lastDevice: DeviceName = 'none';
+
+  setTilt(tiltX: number, tiltZ: number, device: DeviceName): void {
+    if (!Number.isFinite(tiltX) || !Number.isFinite(tiltZ)) return;
+    this.tiltX = clamp(tiltX, -LIMITS.maxTilt, LIMITS.maxTilt);
+    this.tiltZ = clamp(tiltZ, -LIMITS.maxTilt, LIMITS.maxTilt);
+    this.lastDevice = device;
+  }
+
+  addTilt(dX: number, dZ: number, device: DeviceName): void {
+    this.setTilt(this.tiltX + dX, this.tiltZ + dZ, device);
+  }
+
+  setOffset(o: Vec3, device: DeviceName): void {
+    if (!o.every(Number.isFinite)) return;
+    this.offset = [
+      clamp(o[0], LIMITS.offsetMin[0], LIMITS.offsetMax[0]),
+      clamp(o[1], LIMITS.offsetMin[1], LIMITS.offsetMax[1]),
+      clamp(o[2], LIMITS.offsetMin[2], LIMITS.offsetMax[2]),
+    ];
+    this.lastDevice = device;
+  }
+
+  addOffset(d: Vec3, device: DeviceName): void {
+    this.setOffset([this.offset[0] + d[0], this.offset[1] + d[1], this.offset[2] + d[2]], device);
+  }
+
+  setShake(amount: number, device: DeviceName): void {
+    if (!Number.isFinite(amount)) return;
+    this.shake = clamp(amount, 0, 1);
+    if (amount > 0) this.lastDevice = device;
+  }
+
+  setAbsolute(pose: Pose | null, device: DeviceName): void {
+    this.absolute = pose;
+    if (pose) this.lastDevice = device;
+  }
+
+  /** Back to the pan resting level on the counter. */
+  level(): void {
+    this.tiltX = 0;
+    this.tiltZ = 0;
+    this.offset = [0, 0, 0];
+    this.shake = 0;
+  }
+}
+
+export function clamp(v: number, lo: number, hi: number): number {
+  return v < lo ? lo : v > hi ? hi : v;
+}

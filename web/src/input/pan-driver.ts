@@ -1,0 +1,128 @@
+/**
+ * PanDriver: turns the PanControl targets into the pan pose for each simulation step.
+ *
+ * Why smoothing and rate limits: keys and sticks change targets in jumps, but a real pan full
+ * of rice has inertia and a wrist has a top speed. Feeding the model a step change in
+ * orientation would be an infinite angular velocity; the granular model would (correctly) fling
+ * the rice. So targets pass a first-order lag and a slew-rate limit, which keeps the pose
+ * continuous and its rates bounded. Tracked 6-DoF input (XR) is already physical, so it only
+ * gets a generous slew limit that matters when tracking re-acquires after a dropout.
+ */
+import type { Pose, Vec3 } from '../wasm/chahan';
+import {
+  quatAngle,
+  quatFromTilt,
+  quatNlerp,
+  vecAdd,
+  vecLen,
+  vecLerp,
+  vecSub,
+  clonePose,
+} from '../math/pose';
+import { PAN_REST_POSITION, PanControl } from './pan-control';
+
+export interface DriverTuning {
+  /** Lag time constant for tilt/offset targets, s. */
+  tau: number;
+  /** Max tilt rate for tilt targets, rad/s. */
+  maxTiltRate: number;
+  /** Max speed for offset targets, m/s. */
+  maxSpeed: number;
+  /** Shake frequency, Hz, and amplitude at shake = 1, m. */
+  shakeHz: number;
+  shakeAmplitude: number;
+  /** Slew limits for absolute (tracked) targets. */
+  absMaxSpeed: number;
+  absMaxRate: number;
+}
+
+export const DEFAULT_TUNING: DriverTuning = {
+  tau: 0.07,
+  maxTiltRate: 2.5,
+  maxSpeed: 1.2,
+  shakeHz: 4.5,
+  shakeAmplitude: 0.022,
+  absMaxSpeed: 6,
+  absMaxRate: 25,
+};
+
+export class PanDriver {
+  private tiltX = 0;
+  private tiltZ = 0;
+  private offset: Vec3 = [0, 0, 0];
+  private shake = 0;
+  private phase = 0;
+  private pose: Pose = { p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] };
+
+  constructor(readonly tuning: DriverTuning = DEFAULT_TUNING) {}
+
+  /** The pose produced by the last update. */
+  current(): Pose {
+    return clonePose(this.pose);
+  }
+
+  /** Jumps to a pose without smoothing (sim reset, replay start). */
+  snapTo(pose: Pose, control?: PanControl): void {
+    this.pose = clonePose(pose);
+    this.shake = 0;
+    this.phase = 0;
+    if (control && !control.absolute) {
+      this.tiltX = control.tiltX;
+      this.tiltZ = control.tiltZ;
+      this.offset = [...control.offset];
+      this.pose = this.composeFromTilt();
+    }
+  }
+
+  /** Advances by dt (one simulation step) toward the control's targets; returns the pose. */
+  update(control: PanControl, dt: number): Pose {
+    const t = this.tuning;
+    if (control.absolute) {
+      this.pose = slew(this.pose, control.absolute, t.absMaxSpeed * dt, t.absMaxRate * dt);
+      // Keep the tilt state in step so that leaving absolute mode does not jump.
+      this.tiltX = control.tiltX;
+      this.tiltZ = control.tiltZ;
+      return clonePose(this.pose);
+    }
+    const a = 1 - Math.exp(-dt / t.tau);
+    const maxD = t.maxTiltRate * dt;
+    this.tiltX += clampAbs((control.tiltX - this.tiltX) * a, maxD);
+    this.tiltZ += clampAbs((control.tiltZ - this.tiltZ) * a, maxD);
+    const dOff = vecSub(control.offset, this.offset);
+    const step: Vec3 = [dOff[0] * a, dOff[1] * a, dOff[2] * a];
+    const sl = vecLen(step);
+    const maxS = t.maxSpeed * dt;
+    this.offset = vecAdd(this.offset, sl > maxS ? [(step[0] * maxS) / sl, (step[1] * maxS) / sl, (step[2] * maxS) / sl] : step);
+    // The shake envelope ramps too, so starting/stopping a toss is not a velocity jump.
+    this.shake += (control.shake - this.shake) * (1 - Math.exp(-dt / 0.12));
+    this.phase = (this.phase + 2 * Math.PI * t.shakeHz * dt) % (2 * Math.PI);
+    this.pose = this.composeFromTilt();
+    return clonePose(this.pose);
+  }
+
+  private composeFromTilt(): Pose {
+    const amp = this.tuning.shakeAmplitude * this.shake;
+    // Tossing: back-and-forth along x with an upward flick at the forward end.
+    const sx = amp * Math.sin(this.phase);
+    const sy = 0.5 * amp * Math.max(0, Math.sin(this.phase - Math.PI / 4));
+    const p: Vec3 = [
+      PAN_REST_POSITION[0] + this.offset[0] + sx,
+      PAN_REST_POSITION[1] + this.offset[1] + sy,
+      PAN_REST_POSITION[2] + this.offset[2],
+    ];
+    return { p, q: quatFromTilt(this.tiltX, this.tiltZ) };
+  }
+}
+
+function clampAbs(v: number, m: number): number {
+  return v > m ? m : v < -m ? -m : v;
+}
+
+/** Moves `from` toward `to` by at most maxDist metres and maxAngle radians. */
+export function slew(from: Pose, to: Pose, maxDist: number, maxAngle: number): Pose {
+  const d = vecLen(vecSub(to.p, from.p));
+  const p = d > maxDist ? vecLerp(from.p, to.p, maxDist / d) : ([...to.p] as Vec3);
+  const ang = quatAngle(from.q, to.q);
+  const q = ang > maxAngle ? quatNlerp(from.q, to.q, maxAngle / ang) : quatNlerp(from.q, to.q, 1);
+  return { p, q };
+}

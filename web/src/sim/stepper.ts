@@ -1,0 +1,55 @@
+/**
+ * Fixed simulation step decoupled from rendering (the classic accumulator).
+ *
+ * The model runs at SIM_DT regardless of the display's rate (60, 72, 90, 120 Hz, or SwiftShader's
+ * few fps). At most maxSubsteps steps run per frame: after a long frame or a hidden tab the
+ * excess time is dropped instead of being simulated, which would make the next frame even longer
+ * (the "spiral of death").
+ */
+export const SIM_DT = 1 / 120;
+export const MAX_SUBSTEPS = 6;
+/** Frame times above this are treated as a pause (tab hidden, debugger), not as elapsed time. */
+export const MAX_FRAME_DT = 0.25;
+
+export interface AdvanceResult {
+  steps: number;
+  /** Seconds of real time not simulated this frame (dropped). */
+  dropped: number;
+}
+
+export class FixedStepper {
+  private acc = 0;
+
+  constructor(
+    readonly dt = SIM_DT,
+    readonly maxSubsteps = MAX_SUBSTEPS,
+  ) {}
+
+  reset(): void {
+    this.acc = 0;
+  }
+
+  /** Runs `step` zero or more times for a frame that took frameDt seconds. */
+  advance(frameDt: number, step: (dt: number) => void): AdvanceResult {
+    let dropped = 0;
+    let fdt = Number.isFinite(frameDt) && frameDt > 0 ? frameDt : 0;
+    if (fdt > MAX_FRAME_DT) {
+      dropped += fdt - MAX_FRAME_DT;
+      fdt = MAX_FRAME_DT;
+    }
+    this.acc += fdt;
+    let steps = 0;
+    // The small epsilon keeps a frame of exactly k·dt from leaving k−1 steps plus a sliver.
+    while (this.acc + 1e-9 >= this.dt && steps < this.maxSubsteps) {
+      step(this.dt);
+      this.acc -= this.dt;
+      steps++;
+    }
+    if (this.acc >= this.dt) {
+      dropped += this.acc - (this.acc % this.dt);
+      this.acc %= this.dt;
+    }
+    if (this.acc < 0) this.acc = 0;
+    return { steps, dropped };
+  }
+}
