@@ -8,6 +8,10 @@ fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
     if let Ok(recording) = chahan::recording::parse(&text) {
         let again = chahan::recording::parse(&recording.to_jsonl());
-        assert_eq!(again.as_ref(), Ok(&recording), "accepted recording does not round-trip");
+        assert_eq!(
+            again.as_ref(),
+            Ok(&recording),
+            "accepted recording does not round-trip"
+        );
     }
 });

@@ -41,7 +41,16 @@ pub fn write_all(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 
 /// Rest, +25° for 3 s, through level to −25° for 3 s, back to level: the rice crosses the pan.
 fn slide_wall_to_wall() -> Recording {
-    let keys = [(0.0, 0.0), (1.0, 0.0), (2.0, 25.0), (5.0, 25.0), (7.0, -25.0), (10.0, -25.0), (11.0, 0.0), (12.0, 0.0)];
+    let keys = [
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (2.0, 25.0),
+        (5.0, 25.0),
+        (7.0, -25.0),
+        (10.0, -25.0),
+        (11.0, 0.0),
+        (12.0, 0.0),
+    ];
     Recording::from_fn(
         "Rest 1 s; tilt to +25° (pan +x side down) over 1 s; hold 3 s; tilt through level to -25° over 2 s; hold 3 s; back to level over 1 s; hold 1 s.",
         HZ,
@@ -96,7 +105,15 @@ fn tip_out() -> Recording {
 fn tilted(position_m: Vec3, tilt_deg: f64) -> PanPose {
     // Rotation by −tilt about world z, built directly so that level poses carry no −0 in the files.
     let half = 0.0 - 0.5 * tilt_deg.to_radians();
-    PanPose::new(position_m, Quat { x: 0.0, y: 0.0, z: half.sin(), w: half.cos() })
+    PanPose::new(
+        position_m,
+        Quat {
+            x: 0.0,
+            y: 0.0,
+            z: half.sin(),
+            w: half.cos(),
+        },
+    )
 }
 
 /// 3u² − 2u³ on u clamped to [0, 1]: zero slope at both ends.
@@ -111,12 +128,10 @@ fn eased_keys(t: f64, keys: &[(f64, f64)]) -> f64 {
     if t <= first.0 {
         return first.1;
     }
-    keys.windows(2)
-        .find(|w| t < w[1].0)
-        .map_or(last.1, |w| {
-            let ((t0, v0), (t1, v1)) = (w[0], w[1]);
-            v0 + (v1 - v0) * smoothstep((t - t0) / (t1 - t0))
-        })
+    keys.windows(2).find(|w| t < w[1].0).map_or(last.1, |w| {
+        let ((t0, v0), (t1, v1)) = (w[0], w[1]);
+        v0 + (v1 - v0) * smoothstep((t - t0) / (t1 - t0))
+    })
 }
 
 /// 0 → 1 over u ∈ [0, 1] at constant rate, except that the rate eases in and out (smoothstep)
@@ -147,7 +162,10 @@ mod tests {
     }
 
     fn extremes(r: &Recording) -> (f64, f64) {
-        r.samples.iter().map(|s| tilt_deg(s.pose.orientation)).fold((f64::MAX, f64::MIN), |(lo, hi), d| (lo.min(d), hi.max(d)))
+        r.samples
+            .iter()
+            .map(|s| tilt_deg(s.pose.orientation))
+            .fold((f64::MAX, f64::MIN), |(lo, hi), d| (lo.min(d), hi.max(d)))
     }
 
     #[test]
@@ -161,15 +179,24 @@ mod tests {
         ];
         let shipped = shipped();
         assert_eq!(shipped.len(), expected.len());
-        for ((name, recording), (want_name, duration_s, min_deg, max_deg)) in shipped.iter().zip(expected) {
+        for ((name, recording), (want_name, duration_s, min_deg, max_deg)) in
+            shipped.iter().zip(expected)
+        {
             assert_eq!(*name, want_name);
             let back = parse(&recording.to_jsonl()).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_eq!(&back, recording, "{name} round trip");
             assert_eq!(back.duration_s(), duration_s, "{name}");
             assert_eq!(back.samples.len(), (duration_s * HZ) as usize + 1, "{name}");
             let (lo, hi) = extremes(&back);
-            assert!((lo - min_deg).abs() < 1e-9 && (hi - max_deg).abs() < 1e-9, "{name}: tilt {lo}..{hi}°");
-            assert_eq!(back.samples[0].pose, PanPose::new(REST_POSITION_M, Quat::IDENTITY), "{name} starts at rest");
+            assert!(
+                (lo - min_deg).abs() < 1e-9 && (hi - max_deg).abs() < 1e-9,
+                "{name}: tilt {lo}..{hi}°"
+            );
+            assert_eq!(
+                back.samples[0].pose,
+                PanPose::new(REST_POSITION_M, Quat::IDENTITY),
+                "{name} starts at rest"
+            );
         }
     }
 
@@ -183,7 +210,11 @@ mod tests {
     #[test]
     fn shake_has_its_amplitude_and_ends_at_rest() {
         let r = shake();
-        let max_x = r.samples.iter().map(|s| s.pose.position_m.x.abs()).fold(0.0, f64::max);
+        let max_x = r
+            .samples
+            .iter()
+            .map(|s| s.pose.position_m.x.abs())
+            .fold(0.0, f64::max);
         assert!((max_x - 0.03).abs() < 1e-3, "{max_x}");
         let end = r.samples.last().unwrap().pose.position_m;
         assert!((end - REST_POSITION_M).length() < 1e-12);

@@ -48,6 +48,13 @@ pub struct Params {
     /// Wall gain, dimensionless: the constant `T` of 2.9. In the thesis model `|N'_s|` is this
     /// gain × `reach_m` × the fraction of the group pressed into the wall (model.md §7.1).
     pub wall_gain: f64,
+    /// Wall gain of 2.9 as printed, used only by [`Model::ThesisStrict`]: large enough that
+    /// rice touching the wall all round never moves (model.md §7.1).
+    pub strict_wall_gain: f64,
+    /// How far a sliding group may pile up against a wall below the angle of repose: the pile
+    /// may rise towards the wall at this fraction of `tan β − μ_k` (the drive left after
+    /// kinetic friction); past `θ` it may also rise at `tan(β − θ)`, the slope of boundary A.
+    pub pile_fraction: f64,
     /// Height gain of 2.12 as printed (`b = T (F − F'_k) √V`), used only by
     /// [`Model::ThesisStrict`], in s⁻¹·m^-1.5 per (m/s²) so that `b` comes out in m per step.
     pub strict_height_gain: f64,
@@ -82,10 +89,12 @@ impl Default for Params {
         Params {
             gravity_m_s2: 9.81,
             repose_angle_rad: 35f64.to_radians(),
-            mu_static: 0.50,
-            mu_kinetic: 0.40,
+            mu_static: 0.36,
+            mu_kinetic: 0.30,
             reach_m: 0.06,
             wall_gain: 1.0,
+            strict_wall_gain: 10.0,
+            pile_fraction: 0.3,
             strict_height_gain: 4.0,
             cylinder_length_m: 0.40,
             plate_fraction: 0.25,
@@ -116,6 +125,8 @@ impl Params {
         check("mu_kinetic", self.mu_kinetic, 0.0, self.mu_static.max(0.0))?;
         check("reach_m", self.reach_m, 1e-4, 10.0)?;
         check("wall_gain", self.wall_gain, 0.0, 100.0)?;
+        check("strict_wall_gain", self.strict_wall_gain, 0.0, 1000.0)?;
+        check("pile_fraction", self.pile_fraction, 0.0, 1.0)?;
         check("strict_height_gain", self.strict_height_gain, 0.0, 1e6)?;
         check("cylinder_length_m", self.cylinder_length_m, 1e-4, 100.0)?;
         check("plate_fraction", self.plate_fraction, 0.0, 1.0)?;

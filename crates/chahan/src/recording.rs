@@ -15,6 +15,9 @@
 //! `t` is the time in s, `p` the pan floor centre in world m, `q` the pan-local → world rotation as a
 //! unit quaternion `[x, y, z, w]`. Blank lines may only trail the file.
 //!
+//! Numbers are written in Rust's shortest round-trip form and read with serde_json's
+//! `float_roundtrip` feature (correctly rounded), so recordings survive a write/read bit for bit.
+//!
 //! The parser is strict because a recording drives a physics model: a typo, a unit mix-up or a
 //! tracking glitch should stop the run with a line number rather than fling the rice.
 
@@ -74,6 +77,7 @@ pub struct Recording {
 pub struct RecordingError {
     /// 1-based line number of the offending line.
     pub line: usize,
+    /// What is wrong with it.
     pub kind: RecordingErrorKind,
 }
 
@@ -89,21 +93,32 @@ pub enum RecordingErrorKind {
     /// The header's `version` is not one this parser reads (the JSON text found).
     UnsupportedVersion { found: String },
     /// A header field (`units`, `frame`) differs from the only accepted value (JSON texts).
-    HeaderMismatch { field: &'static str, found: String, expected: String },
+    HeaderMismatch {
+        field: &'static str,
+        found: String,
+        expected: String,
+    },
     /// The header's `hz` is not a positive sampling rate, Hz.
     BadRate { hz: f64 },
     /// A blank line before the last sample.
     BlankLine,
-    /// The line is not valid JSON (serde_json's message, without its position).
+    /// The line is not valid JSON: serde_json's message and the 1-based column in the line.
     Json { message: String, column: usize },
     /// The line is JSON but not an object.
     NotAnObject,
     /// A required field is absent.
     MissingField { field: &'static str },
     /// A field has the wrong JSON type or array length.
-    WrongType { field: &'static str, expected: &'static str },
+    WrongType {
+        field: &'static str,
+        expected: &'static str,
+    },
     /// A number beyond the plausible range (`limit` is the largest accepted magnitude).
-    OutOfRange { field: &'static str, value: f64, limit: f64 },
+    OutOfRange {
+        field: &'static str,
+        value: f64,
+        limit: f64,
+    },
     /// The first sample's time is negative, s.
     NegativeStartTime { time_s: f64 },
     /// A sample's time is not after the previous one's, s.
@@ -123,9 +138,18 @@ impl fmt::Display for RecordingErrorKind {
             Empty => write!(f, "empty file: expected a \"{FORMAT}\" header line"),
             MissingHeader => write!(f, "missing header: the first line has no \"format\" field"),
             UnknownFormat { found } => write!(f, "unknown format {found:?} (expected {FORMAT:?})"),
-            UnsupportedVersion { found } => write!(f, "unsupported version {found} (expected {VERSION})"),
-            HeaderMismatch { field, found, expected } => {
-                write!(f, "header field \"{field}\" is {found} (expected {expected})")
+            UnsupportedVersion { found } => {
+                write!(f, "unsupported version {found} (expected {VERSION})")
+            }
+            HeaderMismatch {
+                field,
+                found,
+                expected,
+            } => {
+                write!(
+                    f,
+                    "header field \"{field}\" is {found} (expected {expected})"
+                )
             }
             BadRate { hz } => write!(f, "sampling rate hz = {hz} is not positive"),
             BlankLine => write!(f, "blank line before the last sample"),
@@ -133,7 +157,11 @@ impl fmt::Display for RecordingErrorKind {
             NotAnObject => write!(f, "expected a JSON object"),
             MissingField { field } => write!(f, "missing field \"{field}\""),
             WrongType { field, expected } => write!(f, "field \"{field}\" must be {expected}"),
-            OutOfRange { field, value, limit } => {
+            OutOfRange {
+                field,
+                value,
+                limit,
+            } => {
                 let unit = field_unit(field);
                 write!(f, "\"{field}\" value {value}{unit} is out of range (magnitude at most {limit}{unit})")
             }
@@ -201,7 +229,10 @@ pub fn parse(text: &str) -> Result<Recording, RecordingError> {
     if samples.is_empty() {
         return Err(err(2, RecordingErrorKind::NoSamples));
     }
-    Ok(Recording { description, samples })
+    Ok(Recording {
+        description,
+        samples,
+    })
 }
 
 fn parse_object(line: &str) -> Result<Map<String, Value>, RecordingErrorKind> {
@@ -213,7 +244,10 @@ fn parse_object(line: &str) -> Result<Map<String, Value>, RecordingErrorKind> {
             let full = e.to_string();
             let suffix = format!(" at line {} column {}", e.line(), e.column());
             let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
-            Err(RecordingErrorKind::Json { message, column: e.column() })
+            Err(RecordingErrorKind::Json {
+                message,
+                column: e.column(),
+            })
         }
     }
 }
@@ -226,12 +260,21 @@ fn parse_header(line: &str) -> Result<String, RecordingErrorKind> {
         None => return Err(MissingHeader),
         Some(Value::String(s)) if s == FORMAT => {}
         Some(Value::String(s)) => return Err(UnknownFormat { found: s.clone() }),
-        Some(_) => return Err(WrongType { field: "format", expected: "a string" }),
+        Some(_) => {
+            return Err(WrongType {
+                field: "format",
+                expected: "a string",
+            })
+        }
     }
     match map.get("version") {
         None => return Err(MissingField { field: "version" }),
         Some(v) if v.as_u64() == Some(VERSION) => {}
-        Some(v) => return Err(UnsupportedVersion { found: v.to_string() }),
+        Some(v) => {
+            return Err(UnsupportedVersion {
+                found: v.to_string(),
+            })
+        }
     }
     let expected_units = expected_units();
     match map.get("units") {
@@ -264,12 +307,20 @@ fn parse_header(line: &str) -> Result<String, RecordingErrorKind> {
                 return Err(BadRate { hz });
             }
         }
-        Some(_) => return Err(WrongType { field: "hz", expected: "a number" }),
+        Some(_) => {
+            return Err(WrongType {
+                field: "hz",
+                expected: "a number",
+            })
+        }
     }
     match map.get("description") {
         None => Ok(String::new()),
         Some(Value::String(s)) => Ok(s.clone()),
-        Some(_) => Err(WrongType { field: "description", expected: "a string" }),
+        Some(_) => Err(WrongType {
+            field: "description",
+            expected: "a string",
+        }),
     }
 }
 
@@ -287,40 +338,64 @@ fn parse_sample(line: &str, previous: Option<&Sample>) -> Result<Sample, Recordi
     let map = parse_object(line)?;
     let field = |name: &'static str| map.get(name).ok_or(MissingField { field: name });
 
-    let time_s = field("t")?.as_f64().ok_or(WrongType { field: "t", expected: "a number" })?;
+    let time_s = field("t")?.as_f64().ok_or(WrongType {
+        field: "t",
+        expected: "a number",
+    })?;
     let p: [f64; 3] = number_array(field("p")?, "p", "an array of 3 numbers")?;
     let q: [f64; 4] = number_array(field("q")?, "q", "an array of 4 numbers")?;
 
-    // `!(x <= limit)` so that NaN would be rejected too.
-    if !(time_s.abs() <= MAX_TIME_S) {
-        return Err(OutOfRange { field: "t", value: time_s, limit: MAX_TIME_S });
+    // serde_json yields no NaN or infinity; the finiteness tests keep the checks total anyway.
+    if !time_s.is_finite() || time_s.abs() > MAX_TIME_S {
+        return Err(OutOfRange {
+            field: "t",
+            value: time_s,
+            limit: MAX_TIME_S,
+        });
     }
-    if let Some(&value) = p.iter().find(|v| !(v.abs() <= MAX_POSITION_M)) {
-        return Err(OutOfRange { field: "p", value, limit: MAX_POSITION_M });
+    if let Some(&value) = p
+        .iter()
+        .find(|v| !v.is_finite() || v.abs() > MAX_POSITION_M)
+    {
+        return Err(OutOfRange {
+            field: "p",
+            value,
+            limit: MAX_POSITION_M,
+        });
     }
     match previous {
         None if time_s < 0.0 => return Err(NegativeStartTime { time_s }),
-        Some(prev) if !(time_s > prev.time_s) => {
-            return Err(TimeNotIncreasing { time_s, previous_s: prev.time_s })
+        Some(prev) if time_s <= prev.time_s => {
+            return Err(TimeNotIncreasing {
+                time_s,
+                previous_s: prev.time_s,
+            })
         }
         _ => {}
     }
 
     let quat = Quat::from_array(q);
     let norm = quat.norm();
-    if !((norm - 1.0).abs() <= QUAT_NORM_TOLERANCE) {
+    if !norm.is_finite() || (norm - 1.0).abs() > QUAT_NORM_TOLERANCE {
         return Err(NonUnitQuaternion { norm });
     }
-    let orientation = if (norm - 1.0).abs() <= QUAT_KEEP_TOLERANCE { quat } else { quat.normalized() };
+    let orientation = if (norm - 1.0).abs() <= QUAT_KEEP_TOLERANCE {
+        quat
+    } else {
+        quat.normalized()
+    };
 
     let position_m = Vec3::from_array(p);
     if let Some(prev) = previous {
         let distance_m = (position_m - prev.pose.position_m).length();
-        if !(distance_m <= MAX_JUMP_M) {
+        if distance_m > MAX_JUMP_M {
             return Err(PositionJump { distance_m });
         }
     }
-    Ok(Sample { time_s, pose: PanPose::new(position_m, orientation) })
+    Ok(Sample {
+        time_s,
+        pose: PanPose::new(position_m, orientation),
+    })
 }
 
 fn number_array<const N: usize>(
@@ -352,17 +427,29 @@ impl Recording {
         duration_s: f64,
         f: impl Fn(f64) -> PanPose,
     ) -> Recording {
-        assert!(hz > 0.0 && hz.is_finite(), "sampling rate must be positive, got {hz} Hz");
-        assert!(duration_s >= 0.0 && duration_s.is_finite(), "duration must be ≥ 0, got {duration_s} s");
+        assert!(
+            hz > 0.0 && hz.is_finite(),
+            "sampling rate must be positive, got {hz} Hz"
+        );
+        assert!(
+            duration_s >= 0.0 && duration_s.is_finite(),
+            "duration must be ≥ 0, got {duration_s} s"
+        );
         let count = libm::round(duration_s * hz) as usize;
         let samples = (0..=count)
             .map(|k| {
                 let time_s = k as f64 / hz;
                 let pose = f(time_s);
-                Sample { time_s, pose: PanPose::new(pose.position_m, pose.orientation.normalized()) }
+                Sample {
+                    time_s,
+                    pose: PanPose::new(pose.position_m, pose.orientation.normalized()),
+                }
             })
             .collect();
-        Recording { description: description.into(), samples }
+        Recording {
+            description: description.into(),
+            samples,
+        }
     }
 
     /// Time of the last sample, s (recordings start at t = 0; earlier poses hold the first sample).
@@ -389,7 +476,8 @@ impl Recording {
         if t == a.time_s {
             return a.pose;
         }
-        a.pose.interpolate(&b.pose, (t - a.time_s) / (b.time_s - a.time_s))
+        a.pose
+            .interpolate(&b.pose, (t - a.time_s) / (b.time_s - a.time_s))
     }
 
     /// The recording as JSON Lines; numbers use Rust's shortest round-trip form, so
@@ -432,7 +520,10 @@ mod tests {
     }
 
     fn sample_line(t: f64, p: [f64; 3], q: [f64; 4]) -> String {
-        format!("{{\"t\":{t},\"p\":[{},{},{}],\"q\":[{},{},{},{}]}}", p[0], p[1], p[2], q[0], q[1], q[2], q[3])
+        format!(
+            "{{\"t\":{t},\"p\":[{},{},{}],\"q\":[{},{},{},{}]}}",
+            p[0], p[1], p[2], q[0], q[1], q[2], q[3]
+        )
     }
 
     /// A valid recording with awkward numbers: 17-digit mantissas, tiny and negative values, −0.
@@ -447,13 +538,23 @@ mod tests {
         };
         for k in 0..count {
             let time_s = k as f64 * 0.1 + next() * 0.01;
-            let position_m = Vec3::new(next() * 0.3 - 0.15, 0.15 + next() * 1e-9, if k == 0 { -0.0 } else { next() * 1e-300 });
+            let position_m = Vec3::new(
+                next() * 0.3 - 0.15,
+                0.15 + next() * 1e-9,
+                if k == 0 { -0.0 } else { next() * 1e-300 },
+            );
             let axis = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5);
             let axis = axis * (1.0 / axis.length());
             let orientation = Quat::from_axis_angle(axis, next() * 6.0 - 3.0).normalized();
-            samples.push(Sample { time_s, pose: PanPose::new(position_m, orientation) });
+            samples.push(Sample {
+                time_s,
+                pose: PanPose::new(position_m, orientation),
+            });
         }
-        Recording { description: "awkward \"numbers\"\nand a \u{1F35A}".into(), samples }
+        Recording {
+            description: "awkward \"numbers\"\nand a \u{1F35A}".into(),
+            samples,
+        }
     }
 
     /// Asserts that two recordings hold the same bits, naming the first differing number.
@@ -465,7 +566,12 @@ mod tests {
         };
         for (k, (sa, sb)) in a.samples.iter().zip(&b.samples).enumerate() {
             for (i, (x, y)) in numbers(sa).iter().zip(numbers(sb)).enumerate() {
-                assert_eq!(x.to_bits(), y.to_bits(), "sample {k}, number {i}: {x:e} vs {y:e}");
+                assert_eq!(
+                    x.to_bits(),
+                    y.to_bits(),
+                    "sample {k}, number {i}: {x:e} vs {y:e} \
+                     (exact float parsing needs serde_json's `float_roundtrip` feature)"
+                );
             }
         }
     }
@@ -518,7 +624,10 @@ mod tests {
     #[test]
     fn trailing_blank_lines_and_crlf_are_accepted() {
         let body = sample_line(0.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0]);
-        let text = with_header(&format!("{body}\r\n{}\r\n\r\n  \n", sample_line(1.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0])));
+        let text = with_header(&format!(
+            "{body}\r\n{}\r\n\r\n  \n",
+            sample_line(1.0, [0.0; 3], [0.0, 0.0, 0.0, 1.0])
+        ));
         assert_eq!(parse(&text).unwrap().samples.len(), 2);
     }
 
@@ -530,34 +639,126 @@ mod tests {
     fn each_error_reports_its_line() {
         let ok0 = sample_line(0.0, [0.0, 0.15, 0.0], [0.0, 0.0, 0.0, 1.0]);
         let ok1 = sample_line(0.1, [0.0, 0.15, 0.0], [0.0, 0.0, 0.0, 1.0]);
-        let header_no_units = r#"{"format":"chahan-recording","version":1,"frame":"world, y up, gravity -y"}"#;
-        let cases: Vec<(String, usize, fn(&K) -> bool)> = vec![
+        let header_no_units =
+            r#"{"format":"chahan-recording","version":1,"frame":"world, y up, gravity -y"}"#;
+        // (text, expected line, expected kind)
+        type Case = (String, usize, fn(&K) -> bool);
+        let cases: Vec<Case> = vec![
             (String::new(), 1, |k| matches!(k, K::Empty)),
             ("\n  \n".into(), 1, |k| matches!(k, K::Empty)),
-            (format!("{ok0}\n{ok1}"), 1, |k| matches!(k, K::MissingHeader)),
-            (HEADER.replace("chahan-recording", "other"), 1, |k| matches!(k, K::UnknownFormat { found } if found == "other")),
-            (HEADER.replace(r#""version":1"#, r#""version":2"#), 1, |k| matches!(k, K::UnsupportedVersion { found } if found == "2")),
-            (HEADER.replace(r#""position":"m""#, r#""position":"mm""#), 1, |k| matches!(k, K::HeaderMismatch { field: "units", .. })),
-            (HEADER.replace("gravity -y", "gravity -z"), 1, |k| matches!(k, K::HeaderMismatch { field: "frame", .. })),
-            (header_no_units.into(), 1, |k| matches!(k, K::MissingField { field: "units" })),
-            (HEADER.replace(r#""version":1"#, r#""version":1,"hz":0"#), 1, |k| matches!(k, K::BadRate { .. })),
-            (HEADER.replace(r#""version":1"#, r#""version":1,"description":5"#), 1, |k| matches!(k, K::WrongType { field: "description", .. })),
+            (format!("{ok0}\n{ok1}"), 1, |k| {
+                matches!(k, K::MissingHeader)
+            }),
+            (
+                HEADER.replace("chahan-recording", "other"),
+                1,
+                |k| matches!(k, K::UnknownFormat { found } if found == "other"),
+            ),
+            (
+                HEADER.replace(r#""version":1"#, r#""version":2"#),
+                1,
+                |k| matches!(k, K::UnsupportedVersion { found } if found == "2"),
+            ),
+            (
+                HEADER.replace(r#""position":"m""#, r#""position":"mm""#),
+                1,
+                |k| matches!(k, K::HeaderMismatch { field: "units", .. }),
+            ),
+            (HEADER.replace("gravity -y", "gravity -z"), 1, |k| {
+                matches!(k, K::HeaderMismatch { field: "frame", .. })
+            }),
+            (header_no_units.into(), 1, |k| {
+                matches!(k, K::MissingField { field: "units" })
+            }),
+            (
+                HEADER.replace(r#""version":1"#, r#""version":1,"hz":0"#),
+                1,
+                |k| matches!(k, K::BadRate { .. }),
+            ),
+            (
+                HEADER.replace(r#""version":1"#, r#""version":1,"description":5"#),
+                1,
+                |k| {
+                    matches!(
+                        k,
+                        K::WrongType {
+                            field: "description",
+                            ..
+                        }
+                    )
+                },
+            ),
             (HEADER.into(), 2, |k| matches!(k, K::NoSamples)),
             (with_header("\n\n"), 2, |k| matches!(k, K::NoSamples)),
-            (with_header(&format!("{ok0}\n\n{ok1}\n")), 3, |k| matches!(k, K::BlankLine)),
-            (with_header(&format!("{ok0}\n{}", &ok1[..ok1.len() - 5])), 3, |k| matches!(k, K::Json { .. })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "NaN,"))), 3, |k| matches!(k, K::Json { .. })),
-            (with_header(&format!("{ok0}\n[1,2]")), 3, |k| matches!(k, K::NotAnObject)),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("\"t\"", "\"time\""))), 3, |k| matches!(k, K::MissingField { field: "t" })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[0,0.15]"))), 3, |k| matches!(k, K::WrongType { field: "p", .. })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "\"0.1\","))), 3, |k| matches!(k, K::WrongType { field: "t", .. })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[0,1e300,0]"))), 3, |k| matches!(k, K::OutOfRange { field: "p", .. })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "2e7,"))), 3, |k| matches!(k, K::OutOfRange { field: "t", .. })),
-            (with_header(&ok0.replace("\"t\":0", "\"t\":-0.5")), 2, |k| matches!(k, K::NegativeStartTime { .. })),
-            (with_header(&format!("{ok1}\n{ok0}")), 3, |k| matches!(k, K::TimeNotIncreasing { .. })),
-            (with_header(&format!("{ok0}\n{ok0}")), 3, |k| matches!(k, K::TimeNotIncreasing { .. })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0,0,1]", "[0,0,0,1.01]"))), 3, |k| matches!(k, K::NonUnitQuaternion { .. })),
-            (with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[2.3,0.15,0]"))), 3, |k| matches!(k, K::PositionJump { .. })),
+            (with_header(&format!("{ok0}\n\n{ok1}\n")), 3, |k| {
+                matches!(k, K::BlankLine)
+            }),
+            (
+                with_header(&format!("{ok0}\n{}", &ok1[..ok1.len() - 5])),
+                3,
+                |k| matches!(k, K::Json { .. }),
+            ),
+            (
+                with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "NaN,"))),
+                3,
+                |k| matches!(k, K::Json { .. }),
+            ),
+            (with_header(&format!("{ok0}\n[1,2]")), 3, |k| {
+                matches!(k, K::NotAnObject)
+            }),
+            (
+                with_header(&format!("{ok0}\n{}", ok1.replace("\"t\"", "\"time\""))),
+                3,
+                |k| matches!(k, K::MissingField { field: "t" }),
+            ),
+            (
+                with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[0,0.15]"))),
+                3,
+                |k| matches!(k, K::WrongType { field: "p", .. }),
+            ),
+            (
+                with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "\"0.1\","))),
+                3,
+                |k| matches!(k, K::WrongType { field: "t", .. }),
+            ),
+            (
+                with_header(&format!(
+                    "{ok0}\n{}",
+                    ok1.replace("[0,0.15,0]", "[0,1e300,0]")
+                )),
+                3,
+                |k| matches!(k, K::OutOfRange { field: "p", .. }),
+            ),
+            (
+                with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "2e7,"))),
+                3,
+                |k| matches!(k, K::OutOfRange { field: "t", .. }),
+            ),
+            (with_header(&ok0.replace("\"t\":0", "\"t\":-0.5")), 2, |k| {
+                matches!(k, K::NegativeStartTime { .. })
+            }),
+            (with_header(&format!("{ok1}\n{ok0}")), 3, |k| {
+                matches!(k, K::TimeNotIncreasing { .. })
+            }),
+            (with_header(&format!("{ok0}\n{ok0}")), 3, |k| {
+                matches!(k, K::TimeNotIncreasing { .. })
+            }),
+            (
+                with_header(&format!(
+                    "{ok0}\n{}",
+                    ok1.replace("[0,0,0,1]", "[0,0,0,1.01]")
+                )),
+                3,
+                |k| matches!(k, K::NonUnitQuaternion { .. }),
+            ),
+            (
+                with_header(&format!(
+                    "{ok0}\n{}",
+                    ok1.replace("[0,0.15,0]", "[2.3,0.15,0]")
+                )),
+                3,
+                |k| matches!(k, K::PositionJump { .. }),
+            ),
         ];
         for (text, line, is_kind) in cases {
             let e = error_of(&text);
@@ -570,15 +771,32 @@ mod tests {
     fn messages_carry_the_numbers() {
         let s = |t: f64, x: f64| sample_line(t, [x, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]);
         let lines: Vec<String> = (0..5).map(|k| s(k as f64 * 0.1, 0.0)).collect();
-        let text = with_header(&format!("{}\n{}\n{}\n{}\n{}\n{}", lines[0], lines[1], lines[2], lines[3], s(1.3, 0.0), s(1.2, 0.0)));
-        assert_eq!(error_of(&text).to_string(), "line 7: time goes backwards (1.2 s after 1.3 s)");
+        let text = with_header(&format!(
+            "{}\n{}\n{}\n{}\n{}\n{}",
+            lines[0],
+            lines[1],
+            lines[2],
+            lines[3],
+            s(1.3, 0.0),
+            s(1.2, 0.0)
+        ));
+        assert_eq!(
+            error_of(&text).to_string(),
+            "line 7: time goes backwards (1.2 s after 1.3 s)"
+        );
 
         let text = with_header(&format!("{}\n{}", s(0.0, 0.0), s(0.1, 2.3)));
-        assert_eq!(error_of(&text).to_string(), "line 3: jump of 2.300 m in one sample (at most 0.5 m)");
+        assert_eq!(
+            error_of(&text).to_string(),
+            "line 3: jump of 2.300 m in one sample (at most 0.5 m)"
+        );
 
         let text = with_header(&format!("{}\n{}", s(0.0, 0.0), r#"{"t":0.1,"p":[0,0"#));
         let message = error_of(&text).to_string();
-        assert!(message.starts_with("line 3: malformed JSON at column 17: EOF while parsing"), "{message}");
+        assert!(
+            message.starts_with("line 3: malformed JSON at column 17: EOF while parsing"),
+            "{message}"
+        );
     }
 
     #[test]
@@ -590,9 +808,18 @@ mod tests {
         let r = Recording {
             description: String::new(),
             samples: vec![
-                Sample { time_s: 1.0, pose: a },
-                Sample { time_s: 2.0, pose: b },
-                Sample { time_s: 4.0, pose: c },
+                Sample {
+                    time_s: 1.0,
+                    pose: a,
+                },
+                Sample {
+                    time_s: 2.0,
+                    pose: b,
+                },
+                Sample {
+                    time_s: 4.0,
+                    pose: c,
+                },
             ],
         };
         assert_eq!(r.duration_s(), 4.0);
@@ -612,7 +839,10 @@ mod tests {
         assert!((quarter.position_m - Vec3::new(0.2, 0.175, 0.0)).length() < 1e-15);
         assert!((quarter.orientation.norm() - 1.0).abs() < 1e-15);
 
-        let empty = Recording { description: String::new(), samples: Vec::new() };
+        let empty = Recording {
+            description: String::new(),
+            samples: Vec::new(),
+        };
         assert_eq!(empty.pose_at(1.0), PanPose::default());
         assert_eq!(empty.duration_s(), 0.0);
     }
@@ -625,7 +855,7 @@ mod tests {
         assert_eq!(r.samples.len(), 241);
         assert_eq!(r.samples[120].time_s, 1.0);
         assert_eq!(r.duration_s(), 2.0);
-        assert_eq!(parse(&r.to_jsonl()), Ok(r));
+        assert_same_bits(&parse(&r.to_jsonl()).unwrap(), &r);
     }
 
     #[test]
@@ -639,7 +869,10 @@ mod tests {
                 Ok(r) => assert!(!r.samples.is_empty()),
                 Err(e) => {
                     rejected += 1;
-                    assert!(e.line >= 1 && e.line <= prefix.lines().count().max(1) + 1, "{e}");
+                    assert!(
+                        e.line >= 1 && e.line <= prefix.lines().count().max(1) + 1,
+                        "{e}"
+                    );
                 }
             }
         }

@@ -19,22 +19,30 @@ pub struct CollapseStats {
     pub moved_m3: f64,
 }
 
+/// While the group is pushed along `direction` (pan frame, unit), the rice may not pile up
+/// towards the wall ahead more steeply than `slope` (rise of `f` per metre along the push):
+/// the wall has stopped it there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PileLimit {
+    pub direction: [f64; 2],
+    pub slope: f64,
+}
+
 /// Relaxes `height_m` so that between neighbours `|e_i − e_j| ≤ tan θ · h_ij`, with
 /// `e = −ĝ · (x, f, z)` the elevation along the effective vertical and `h_ij` their
 /// horizontal separation. `force` is the force per unit mass in the pan frame (m/s²).
-pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_angle_rad: f64, tolerance_m: f64, max_sweeps: u32) -> CollapseStats {
+pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_angle_rad: f64, tolerance_m: f64, max_sweeps: u32, pile: Option<PileLimit>) -> CollapseStats {
     let f_len = force.length();
     let mut stats = CollapseStats::default();
     if f_len <= 0.0 {
         return stats;
     }
     let g = force * (1.0 / f_len); // effective "down"
-    let up = -g.y; // cos of the tilt: how much one metre of height raises the elevation
-    if up < 0.05 {
+    if -g.y < 0.05 {
         return stats; // pan on its side or upside down: the spill boundary empties it
     }
-    let tan_theta = libm::tan(repose_angle_rad);
-    let inv_two_up = 0.5 / up;
+    let sin2 = libm::sin(repose_angle_rad) * libm::sin(repose_angle_rad);
+    let c = g.y; // < 0: a metre of height is `−c` metres of elevation
     for sweep in 0..max_sweeps {
         let mut worst = 0.0f64;
         let mut moved = 0.0;
@@ -45,19 +53,39 @@ pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_ang
             let [i, j] = lattice.pairs[k];
             let (i, j) = (i as usize, j as usize);
             let [dx, dz] = lattice.pair_offset[k];
-            let along = dx * g.x + dz * g.z;
+            if let Some(pl) = pile {
+                // pan-frame rise towards the wall ahead: f_ahead − f_behind ≤ slope · distance
+                let ahead = dx * pl.direction[0] + dz * pl.direction[1];
+                let (back, front, dist) = if ahead >= 0.0 { (i, j, ahead) } else { (j, i, -ahead) };
+                let over = height_m[front] - height_m[back] - pl.slope * dist;
+                if over > tolerance_m * 0.5 {
+                    let delta = (0.5 * over).min(height_m[front]);
+                    height_m[front] -= delta;
+                    height_m[back] += delta;
+                    moved += delta;
+                    worst = worst.max(over);
+                }
+            }
+            // Segment from surface point i to j: (dx, u, dz) with u = f_j − f_i. Its drop along
+            // ĝ is a + c·u; it stands at θ when (a + c u)² = sin²θ (d² + u²).
+            let a = dx * g.x + dz * g.z;
             let d2 = dx * dx + dz * dz;
-            let horizontal = libm::sqrt((d2 - along * along).max(0.0));
-            let limit = tan_theta * horizontal;
-            // e_i − e_j with e = −g·p: floor part −g·(m_i − m_j) = +along, height part.
-            let diff = up * (height_m[i] - height_m[j]) + along;
-            let excess = diff.abs() - limit;
-            if excess <= tolerance_m * 0.5 {
+            let u = height_m[j] - height_m[i];
+            let drop = a + c * u; // e_i − e_j
+            let excess = drop * drop - sin2 * (d2 + u * u);
+            if excess <= 0.0 {
                 continue;
             }
-            worst = worst.max(excess);
-            let (from, to) = if diff > 0.0 { (i, j) } else { (j, i) };
-            let delta = (excess * inv_two_up).min(height_m[from]);
+            // Elevation excess over the slope limit, for the convergence test.
+            let over = libm::fabs(drop) - libm::sqrt(sin2 * (d2 + u * u));
+            if over <= tolerance_m * 0.5 {
+                continue;
+            }
+            worst = worst.max(over);
+            let (from, to, sign) = if drop > 0.0 { (i, j, 1.0) } else { (j, i, -1.0) };
+            // Moving δ from `from` to `to` changes u by 2δ·sign; find the u' at the limit.
+            let u_target = limit_root(a, c, sin2, d2, u, sign).unwrap_or(u + sign * over / (-c).max(0.05));
+            let delta = (0.5 * (u_target - u) * sign).clamp(0.0, height_m[from]);
             if delta <= 0.0 {
                 continue;
             }
@@ -73,6 +101,38 @@ pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_ang
         }
     }
     stats
+}
+
+/// The height difference `u'` nearest to `u` on the side `sign` (u grows for +1) at which the
+/// segment `(d, u')` stands exactly at the angle of repose: a root of
+/// `(c² − sin²θ) u² + 2ac u + a² − sin²θ d² = 0` whose drop `a + c u'` keeps its sign.
+fn limit_root(a: f64, c: f64, sin2: f64, d2: f64, u: f64, sign: f64) -> Option<f64> {
+    let qa = c * c - sin2;
+    let qb = 2.0 * a * c;
+    let qc = a * a - sin2 * d2;
+    let mut best: Option<f64> = None;
+    let mut consider = |r: f64| {
+        if (r - u) * sign > 0.0 && (a + c * r) * sign >= 0.0 && best.is_none_or(|b| (r - u).abs() < (b - u).abs()) {
+            best = Some(r);
+        }
+    };
+    if qa.abs() < 1e-12 {
+        if qb != 0.0 {
+            consider(-qc / qb);
+        }
+    } else {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc < 0.0 {
+            return None;
+        }
+        let sq = libm::sqrt(disc);
+        let q = -0.5 * (qb + if qb >= 0.0 { sq } else { -sq });
+        if q != 0.0 {
+            consider(qc / q);
+        }
+        consider(q / qa);
+    }
+    best
 }
 
 #[cfg(test)]
@@ -91,7 +151,7 @@ mod tests {
         let theta = 35f64.to_radians();
         let tol = 1e-6;
         for _ in 0..200 {
-            collapse(&l, &mut h, down, theta, tol, 64);
+            collapse(&l, &mut h, down, theta, tol, 64, None);
         }
         let v1: f64 = h.iter().sum();
         assert!((v1 / v0 - 1.0).abs() < 1e-13);
@@ -100,6 +160,7 @@ mod tests {
             let slope = (h[i as usize] - h[j as usize]).abs() / libm::hypot(dx, dz);
             assert!(slope <= theta.tan() + 2.0 * tol / libm::hypot(dx, dz) + 1e-9, "slope {slope}");
         }
+        assert!(h[0] < 0.5 * 0.2, "the column fell");
         assert!(h.iter().all(|&f| f >= 0.0));
     }
 
@@ -111,11 +172,17 @@ mod tests {
             let t: f64 = f64::to_radians(tilt_deg);
             let force = Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0);
             let mut h = vec![0.02; l.len()];
-            let s = collapse(&l, &mut h, force, theta, 1e-7, 200);
+            let s = collapse(&l, &mut h, force, theta, 1e-7, 200, None);
             assert_eq!(s.moved_m3 > 0.0, moves, "tilt {tilt_deg}°");
             if moves {
                 let xs: f64 = (0..l.len()).map(|i| h[i] * l.x[i]).sum();
                 assert!(xs > 0.0, "rice moves towards +x, the low side");
+                // Along the tilt, the surface now stands at θ to the horizontal: in the pan
+                // frame it rises towards the low wall at tan(β − θ) (boundary A's slope).
+                let row: Vec<usize> = (0..l.len()).filter(|&i| l.z[i].abs() < 1e-9 && l.x[i].abs() < 0.09 && h[i] > 0.0).collect();
+                let (lo, hi) = (row.iter().min_by(|&&p, &&q| l.x[p].total_cmp(&l.x[q])).unwrap(), row.iter().max_by(|&&p, &&q| l.x[p].total_cmp(&l.x[q])).unwrap());
+                let slope = (h[*hi] - h[*lo]) / (l.x[*hi] - l.x[*lo]);
+                assert!((slope - (t - theta).tan()).abs() < 0.02, "pan-frame slope {slope}");
             }
         }
     }

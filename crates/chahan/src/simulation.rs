@@ -21,7 +21,11 @@ use crate::wall_reaction;
 
 /// Piling the push may cause beyond the repose slope, as a slope: absorbs the second-order
 /// hump the half-ellipse itself makes on an open floor.
-const PILE_SLACK: f64 = 0.05;
+const PILE_SLACK: f64 = 0.005;
+
+/// How far the force must turn from the one the group came to rest under before it slides
+/// again, rad.
+const REST_TOLERANCE_RAD: f64 = 0.5 * core::f64::consts::PI / 180.0;
 
 /// The kitchen around the pan: where the plate and the counter are.
 #[derive(Clone, Debug, PartialEq)]
@@ -178,6 +182,9 @@ pub struct Simulation {
     /// Sliding velocity of the group over the floor, pan frame (x, z), m/s.
     slide_velocity_m_s: [f64; 2],
     sliding: bool,
+    /// Force (unit, pan frame) under which the group last came to rest against a wall: it
+    /// stays at rest until the force turns or grows by more than [`REST_TOLERANCE_RAD`].
+    resting_under: Option<Vec3>,
     free_fall: FreeFall,
     /// Rice the pan's heightfield should hold, m³ (target of the volume correction).
     pan_volume_m3: f64,
@@ -221,6 +228,7 @@ impl Simulation {
             spill_force_m_s2: spill_force,
             slide_velocity_m_s: [0.0; 2],
             sliding: false,
+            resting_under: None,
             free_fall: FreeFall::default(),
             pan_volume_m3: initial,
             initial_volume_m3: initial,
@@ -282,6 +290,7 @@ impl Simulation {
         let group = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
         let force = motion.force_at(Vec3::new(group.centroid_m[0], 0.0, group.centroid_m[1]));
         self.stats.tilt_rad = libm::atan2(libm::hypot(force.x, force.z), -force.y);
+        let mut pushed = None;
         if group.volume_m3 > 0.0 {
             let surface = match self.config.model {
                 Model::ThesisStrict => self.printed_surface(&group, force, dt_s),
@@ -289,12 +298,15 @@ impl Simulation {
             };
             if let Some((surface, added)) = surface {
                 volume_correction::add_and_correct(&self.pan.lattice, &mut self.pan.height_m, &surface, group.volume_m3, added, self.pan_volume_m3);
+                pushed = Some(surface);
             }
         }
         if self.config.model != Model::ThesisStrict {
-            let tol = p.collapse_tolerance_fraction * self.pan.lattice.spacing_m;
-            let c = repose_collapse::collapse(&self.pan.lattice, &mut self.pan.height_m, force, p.repose_angle_rad, tol, p.collapse_max_sweeps);
-            self.stats.collapse_sweeps = c.sweeps;
+            let pile = pushed.map(|s| repose_collapse::PileLimit { direction: s.direction, slope: self.pile_slope(force) });
+            self.stats.collapse_sweeps = self.collapse_pan(force, pile);
+            if let Some(surface) = pushed {
+                self.stop_at_wall(&group, &surface, force);
+            }
         }
 
         // Spill (3.4–3.12) and free fall.
@@ -327,6 +339,13 @@ impl Simulation {
         let drive = [force.x, force.z];
         let drive_len = libm::hypot(drive[0], drive[1]);
         let (static_limit, kinetic) = (p.mu_static * press.max(0.0), p.mu_kinetic * press.max(0.0));
+        if let Some(rest) = self.resting_under {
+            let unit = force * (1.0 / force.length());
+            if unit.dot(rest) >= libm::cos(REST_TOLERANCE_RAD) {
+                return None; // still resting against the wall under the same force
+            }
+            self.resting_under = None;
+        }
         if !self.sliding && drive_len > static_limit {
             self.sliding = true;
         }
@@ -368,8 +387,7 @@ impl Simulation {
             plate_reach_m: p.reach_m,
         };
         let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
-        let tilt = libm::atan2(libm::hypot(force.x, force.z), press);
-        let pile_slope = libm::tan((tilt - p.repose_angle_rad).clamp(0.0, 1.4)) + PILE_SLACK;
+        let pile_slope = self.pile_slope(force);
         let (b, lambda) = deformation_surface::plan(group, &sm, &surface, speed * dt_s, pile_slope);
         // The plate never stands taller than H_m (3.3.2).
         if b * surface.plate_fraction > self.pan.lattice.spacing_m {
@@ -389,6 +407,48 @@ impl Simulation {
         Some((surface, b * sm.volume_m2))
     }
 
+    /// Runs the repose collapse on the pan; returns the sweeps it took.
+    fn collapse_pan(&mut self, force: Vec3, pile: Option<repose_collapse::PileLimit>) -> u32 {
+        let p = &self.config.params;
+        let tol = p.collapse_tolerance_fraction * self.pan.lattice.spacing_m;
+        repose_collapse::collapse(&self.pan.lattice, &mut self.pan.height_m, force, p.repose_angle_rad, tol, p.collapse_max_sweeps, pile).sweeps
+    }
+
+    /// The wall's reaction, judged on the whole step: once the push and the collapse together
+    /// move the centroid by less than a tenth of the sliding distance, the rice rests against
+    /// the wall (`a → 0`): the step is undone (only the collapse runs) and the group stays at
+    /// rest until the force changes.
+    fn stop_at_wall(&mut self, before: &deformation_surface::GroupMoments, surface: &Surface, force: Vec3) {
+        let after = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
+        let d = surface.direction;
+        let shift = (after.centroid_m[0] - before.centroid_m[0]) * d[0] + (after.centroid_m[1] - before.centroid_m[1]) * d[1];
+        let wanted = self.stats.centroid_shift_m; // what the surface alone would have moved
+        self.stats.centroid_shift_m = shift;
+        if shift > 0.1 * wanted {
+            return;
+        }
+        self.pan.height_m.copy_from_slice(&self.pan.previous_height_m);
+        self.stats.collapse_sweeps += self.collapse_pan(force, None);
+        self.slide_velocity_m_s = [0.0, 0.0];
+        self.sliding = false;
+        self.resting_under = Some(force * (1.0 / force.length()));
+        self.stats.wall_share = 1.0;
+        self.stats.semi_major_m = 0.0;
+        self.stats.slide_speed_m_s = 0.0;
+        self.stats.centroid_shift_m = 0.0;
+    }
+
+    /// The steepest slope (rise per metre moved) at which a sliding group may pile up against
+    /// a wall: a fraction of the drive left after kinetic friction, and past the angle of
+    /// repose the slope of boundary A, `tan(β − θ)`.
+    fn pile_slope(&self, force: Vec3) -> f64 {
+        let p = &self.config.params;
+        let tilt = libm::atan2(libm::hypot(force.x, force.z), -force.y);
+        let past_repose = libm::tan((tilt - p.repose_angle_rad).clamp(0.0, 1.4));
+        let drive_left = (libm::tan(tilt.min(1.4)) - p.mu_kinetic).max(0.0) * p.pile_fraction;
+        past_repose.max(drive_left) + PILE_SLACK
+    }
+
     /// The equations as printed: `a` from 2.6–2.11 with all wall contact, `b` from 2.12.
     fn printed_surface(&mut self, group: &deformation_surface::GroupMoments, force: Vec3, dt_s: f64) -> Option<(Surface, f64)> {
         let p = &self.config.params;
@@ -399,7 +459,7 @@ impl Simulation {
         }
         let alpha = libm::atan2(force.z, force.x); // 2.3
         let dir = [libm::cos(alpha), libm::sin(alpha)]; // 2.4
-        let reaction = wall_reaction::printed(&self.pan.lattice, &self.pan.height_m, group.volume_m3, dir, p.wall_gain, p.reach_m);
+        let reaction = wall_reaction::printed(&self.pan.lattice, &self.pan.height_m, group.volume_m3, dir, p.strict_wall_gain, p.reach_m);
         let a = wall_reaction::semi_major_radius(p.reach_m, reaction); // 2.11
         let b = p.strict_height_gain * (f_len - p.mu_kinetic * press) * libm::sqrt(group.volume_m3) * dt_s; // 2.12
         self.stats.semi_major_m = a;
@@ -439,7 +499,7 @@ impl Simulation {
         for heap in [&mut self.plate, &mut self.counter] {
             if heap.disturbed {
                 let tol = p.collapse_tolerance_fraction * heap.lattice.spacing_m;
-                let c = repose_collapse::collapse(&heap.lattice, &mut heap.height_m, down, p.repose_angle_rad, tol, p.collapse_max_sweeps);
+                let c = repose_collapse::collapse(&heap.lattice, &mut heap.height_m, down, p.repose_angle_rad, tol, p.collapse_max_sweeps, None);
                 heap.disturbed = c.residual_m > tol;
             }
         }

@@ -20,10 +20,15 @@ fn fuzz_corpus_replays_without_panics_and_with_expected_verdicts() {
 
     let (mut valid, mut bad) = (0, 0);
     for path in &entries {
-        let name = path.file_name().unwrap_or_default().to_string_lossy().into_owned();
+        let name = path
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
         let bytes = fs::read(path).unwrap_or_else(|e| panic!("reading {name}: {e}"));
         let text = String::from_utf8_lossy(&bytes);
-        let result = panic::catch_unwind(|| parse(&text)).unwrap_or_else(|_| panic!("{name}: parse panicked"));
+        let result = panic::catch_unwind(|| parse(&text))
+            .unwrap_or_else(|_| panic!("{name}: parse panicked"));
         if name.starts_with("valid-") {
             valid += 1;
             if let Err(e) = result {
@@ -34,5 +39,9 @@ fn fuzz_corpus_replays_without_panics_and_with_expected_verdicts() {
             assert!(result.is_err(), "{name} should be rejected but parsed");
         }
     }
-    assert!(valid >= 3 && bad >= 10, "seed corpus incomplete: {valid} valid, {bad} bad in {}", dir.display());
+    assert!(
+        valid >= 3 && bad >= 10,
+        "seed corpus incomplete: {valid} valid, {bad} bad in {}",
+        dir.display()
+    );
 }

@@ -18,6 +18,7 @@ import {
   vecLerp,
   vecSub,
   clonePose,
+  tiltOf,
 } from '../math/pose';
 import { PAN_REST_POSITION, PanControl } from './pan-control';
 
@@ -53,6 +54,7 @@ export class PanDriver {
   private shake = 0;
   private phase = 0;
   private pose: Pose = { p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] };
+  private wasAbsolute = false;
 
   constructor(readonly tuning: DriverTuning = DEFAULT_TUNING) {}
 
@@ -61,43 +63,61 @@ export class PanDriver {
     return clonePose(this.pose);
   }
 
-  /** Jumps to a pose without smoothing (sim reset, replay start). */
-  snapTo(pose: Pose, control?: PanControl): void {
+  /**
+   * Jumps to a pose without smoothing (sim reset, replay) and makes it the starting point of the
+   * smoothed state, so that what follows continues from here without a jump.
+   */
+  snapTo(pose: Pose): void {
     this.pose = clonePose(pose);
+    this.syncFromPose();
     this.shake = 0;
-    this.phase = 0;
-    if (control && !control.absolute) {
-      this.tiltX = control.tiltX;
-      this.tiltZ = control.tiltZ;
-      this.offset = [...control.offset];
-      this.pose = this.composeFromTilt();
-    }
   }
 
   /** Advances by dt (one simulation step) toward the control's targets; returns the pose. */
   update(control: PanControl, dt: number): Pose {
     const t = this.tuning;
+    let target: Pose;
+    let maxDist: number;
+    let maxAngle: number;
     if (control.absolute) {
-      this.pose = slew(this.pose, control.absolute, t.absMaxSpeed * dt, t.absMaxRate * dt);
-      // Keep the tilt state in step so that leaving absolute mode does not jump.
-      this.tiltX = control.tiltX;
-      this.tiltZ = control.tiltZ;
-      return clonePose(this.pose);
+      target = control.absolute;
+      maxDist = t.absMaxSpeed * dt;
+      maxAngle = t.absMaxRate * dt;
+      this.wasAbsolute = true;
+    } else {
+      if (this.wasAbsolute) {
+        // Tracked input ended (XR session over, replay stopped): continue from the pan's
+        // current pose toward the control's targets instead of jumping to them.
+        this.syncFromPose();
+        this.wasAbsolute = false;
+      }
+      const a = 1 - Math.exp(-dt / t.tau);
+      const maxD = t.maxTiltRate * dt;
+      this.tiltX += clampAbs((control.tiltX - this.tiltX) * a, maxD);
+      this.tiltZ += clampAbs((control.tiltZ - this.tiltZ) * a, maxD);
+      const dOff = vecSub(control.offset, this.offset);
+      const step: Vec3 = [dOff[0] * a, dOff[1] * a, dOff[2] * a];
+      const sl = vecLen(step);
+      const maxS = t.maxSpeed * dt;
+      this.offset = vecAdd(this.offset, sl > maxS ? [(step[0] * maxS) / sl, (step[1] * maxS) / sl, (step[2] * maxS) / sl] : step);
+      // The shake envelope ramps too, so starting/stopping a toss is not a velocity jump.
+      this.shake += (control.shake - this.shake) * (1 - Math.exp(-dt / 0.12));
+      this.phase = (this.phase + 2 * Math.PI * t.shakeHz * dt) % (2 * Math.PI);
+      target = this.composeFromTilt();
+      // Only binds when leaving tracked mode (yaw returning to zero); normal input is slower.
+      const shakeSpeed = 2 * Math.PI * t.shakeHz * t.shakeAmplitude;
+      maxDist = (t.maxSpeed + shakeSpeed * 1.5) * dt;
+      maxAngle = 1.5 * t.maxTiltRate * dt;
     }
-    const a = 1 - Math.exp(-dt / t.tau);
-    const maxD = t.maxTiltRate * dt;
-    this.tiltX += clampAbs((control.tiltX - this.tiltX) * a, maxD);
-    this.tiltZ += clampAbs((control.tiltZ - this.tiltZ) * a, maxD);
-    const dOff = vecSub(control.offset, this.offset);
-    const step: Vec3 = [dOff[0] * a, dOff[1] * a, dOff[2] * a];
-    const sl = vecLen(step);
-    const maxS = t.maxSpeed * dt;
-    this.offset = vecAdd(this.offset, sl > maxS ? [(step[0] * maxS) / sl, (step[1] * maxS) / sl, (step[2] * maxS) / sl] : step);
-    // The shake envelope ramps too, so starting/stopping a toss is not a velocity jump.
-    this.shake += (control.shake - this.shake) * (1 - Math.exp(-dt / 0.12));
-    this.phase = (this.phase + 2 * Math.PI * t.shakeHz * dt) % (2 * Math.PI);
-    this.pose = this.composeFromTilt();
+    this.pose = slew(this.pose, target, maxDist, maxAngle);
     return clonePose(this.pose);
+  }
+
+  private syncFromPose(): void {
+    const { tiltX, tiltZ } = tiltOf(this.pose.q);
+    this.tiltX = tiltX;
+    this.tiltZ = tiltZ;
+    this.offset = vecSub(this.pose.p, PAN_REST_POSITION);
   }
 
   private composeFromTilt(): Pose {

@@ -1,0 +1,531 @@
+/**
+ * The application: wires the model, the scene, the devices and the UI together.
+ *
+ * Frame structure (three.js WebXR example style, renderer.setAnimationLoop):
+ *   1. devices that must be polled (keyboard holds, gamepad, XR controller) write PanControl;
+ *   2. the fixed stepper runs 0..N simulation steps; each step asks the PanDriver for the pose
+ *      (or the replayed recording), feeds it to the model, and records it when recording;
+ *   3. the views copy the model's buffers into the GPU meshes; the HUD updates; render.
+ * Event handlers (keys, pointer, phone sensors) only ever set state.
+ */
+import * as THREE from 'three';
+import { Body, type ChahanModule, type ChahanSim, type Pose, Param, type Volumes } from './wasm/chahan';
+import { Container, Model, MODEL_NAMES } from './wasm/abi';
+import { DEFAULT_LATTICE, latticePreset, MODEL_OPTIONS } from './sim/presets';
+import { FixedStepper, SIM_DT } from './sim/stepper';
+import { PanControl, PAN_REST_POSITION } from './input/pan-control';
+import { PanDriver } from './input/pan-driver';
+import { KeyboardInput } from './input/keyboard';
+import { PointerInput } from './input/pointer';
+import { GamepadInput } from './input/gamepad';
+import { PhoneInput } from './input/phone';
+import { XRInput } from './input/xr';
+import { parseRecording, type Recording } from './recording/format';
+import { RecordingPlayer } from './recording/player';
+import { Recorder } from './recording/recorder';
+import { buildKitchen, makeEnvironment, makeKitchenTextures, type KitchenTextures } from './scene/kitchen';
+import { SimView } from './scene/sim-view';
+import { makeRiceTextures, type RiceTextures } from './scene/textures';
+import { SIM_ROOT_IN_ROOM, Stage, type Quality } from './scene/stage';
+import { buildGui, type Settings } from './ui/gui';
+import { Hud } from './ui/hud';
+import { download, h } from './ui/dom';
+import { showFatal, toast } from './ui/messages';
+import { StudyPanel, type StudyMirror } from './study/panel';
+import { VrPanel } from './study/vr-panel';
+
+export interface AppOptions {
+  quality: Quality;
+  /** True when running on the TypeScript stand-in model (labelled on screen). */
+  fake: boolean;
+}
+
+interface World {
+  scene: THREE.Scene;
+  simRoot: THREE.Group;
+  sim: ChahanSim;
+  view: SimView;
+  label: string;
+}
+
+const BACKGROUND = new THREE.Color(0xcfc6b8);
+
+export class App {
+  readonly stage: Stage;
+  private readonly riceTex: RiceTextures;
+  private readonly kitchenTex: KitchenTextures;
+  private readonly env: THREE.Texture;
+  private worlds: World[] = [];
+  readonly control = new PanControl();
+  readonly driver = new PanDriver();
+  private readonly stepper = new FixedStepper();
+  private readonly keyboard = new KeyboardInput();
+  private readonly pointer: PointerInput;
+  private readonly gamepad = new GamepadInput();
+  private readonly phone: PhoneInput;
+  private readonly xr = new XRInput();
+  private readonly hud: Hud;
+  private readonly study: StudyPanel;
+  private readonly vrPanel = new VrPanel();
+  private readonly labels: HTMLElement;
+  readonly settings: Settings;
+  private recorder: Recorder | null = null;
+  private player: { player: RecordingPlayer; t: number; name: string } | null = null;
+  private lastTime = -1;
+  private fps = 0;
+  private msPerStep = 0;
+  private stepError: string | null = null;
+  private recordButton!: HTMLButtonElement;
+  private vrButton!: HTMLButtonElement;
+  private contextLost = false;
+  private stickLatch = 0;
+
+  constructor(
+    readonly module: ChahanModule,
+    readonly opts: AppOptions,
+    parent: HTMLElement,
+  ) {
+    this.stage = new Stage({ quality: opts.quality, canvasParent: parent });
+    const low = opts.quality === 'low';
+    this.riceTex = makeRiceTextures(low ? 512 : 1024);
+    this.kitchenTex = makeKitchenTextures();
+    this.env = makeEnvironment(this.stage.renderer);
+    this.settings = {
+      lattice: DEFAULT_LATTICE,
+      model: 'thesis',
+      container: Container.RoundPan,
+      compare: false,
+      reposeDeg: Number.NaN,
+      muStatic: Number.NaN,
+      muKinetic: Number.NaN,
+      seed: 1,
+      riceML: 600,
+      shadows: true,
+    };
+    this.labels = h('div', { id: 'labels' });
+    parent.append(this.labels);
+    this.hud = new Hud(parent);
+    this.study = new StudyPanel(parent, {
+      startCondition: (model) => {
+        this.settings.model = model;
+        this.settings.compare = false;
+        this.rebuild();
+      },
+      resetRice: () => this.resetRice(),
+      volumes: () => this.primary.sim.volumes(),
+      context: () => ({
+        lattice: latticePreset(this.settings.lattice).label,
+        latticePoints: this.primary.sim.latticeLen(Body.Pan),
+        device: this.control.lastDevice,
+      }),
+      mirror: (v: StudyMirror | null) => this.vrPanel.show(v),
+    });
+    this.pointer = new PointerInput(this.control);
+    this.pointer.attach(this.stage.renderer.domElement);
+    this.keyboard.attach(window);
+    this.phone = new PhoneInput(this.control, () => screen.orientation?.angle ?? 0);
+    this.xr.onSecondary = () => this.resetRice();
+    this.xr.onPrimary = () => this.study.primary();
+    this.rebuild();
+    this.readDefaultParams();
+    buildGui(this.settings, {
+      rebuild: () => this.rebuild(),
+      params: () => this.applyParams(),
+      reset: () => this.resetRice(),
+      shadows: () => this.applyShadows(),
+    });
+    this.buildButtons();
+    this.setupDragAndDrop();
+    this.setupContextLoss();
+    void this.loadShippedRecordings();
+    if (opts.fake) this.hud.showError('Running on the TypeScript stand-in model (?fake=1), not the thesis model.');
+    this.stage.renderer.setAnimationLoop((t, frame) => this.frame(t, frame));
+  }
+
+  get primary(): World {
+    return this.worlds[0]!;
+  }
+
+  // ---- simulation lifecycle -------------------------------------------------------------
+
+  private createWorld(model: Model, label: string): World {
+    const preset = latticePreset(this.settings.lattice);
+    const sim = this.module.createSim({
+      container: this.settings.container as Container,
+      latticeKind: preset.kind,
+      latticeParam: preset.param,
+      model,
+      seed: this.settings.seed,
+      volumeM3: this.settings.riceML * 1e-6,
+    });
+    const scene = new THREE.Scene();
+    scene.background = BACKGROUND;
+    scene.environment = this.env;
+    scene.environmentIntensity = 0.55;
+    const simRoot = new THREE.Group();
+    simRoot.name = 'sim-root';
+    simRoot.position.fromArray(SIM_ROOT_IN_ROOM.p);
+    simRoot.quaternion.fromArray(SIM_ROOT_IN_ROOM.q);
+    scene.add(simRoot);
+    const kitchen = buildKitchen(this.kitchenTex, { shadowMapSize: this.stage.shadowMapSize, counterHeight: SIM_ROOT_IN_ROOM.p[1] });
+    simRoot.add(kitchen.group);
+    const view = new SimView(sim, this.riceTex, { grainShadows: this.opts.quality === 'high' });
+    simRoot.add(view.root);
+    return { scene, simRoot, sim, view, label };
+  }
+
+  /** Re-creates the simulation(s) for the current settings (lattice, model, compare...). */
+  rebuild(): void {
+    for (const w of this.worlds) {
+      w.view.dispose();
+      w.sim.free();
+    }
+    this.worlds = [];
+    const model = MODEL_OPTIONS[this.settings.model] ?? Model.Thesis;
+    try {
+      this.worlds.push(this.createWorld(model, MODEL_NAMES[model]));
+      if (this.settings.compare) {
+        const other = model === Model.LatticeOnly ? Model.Thesis : Model.LatticeOnly;
+        this.worlds.push(this.createWorld(other, MODEL_NAMES[other]));
+      }
+    } catch (e) {
+      this.hud.showError(`Could not create the simulation: ${(e as Error).message}`);
+      if (this.worlds.length === 0) {
+        // Fall back to the defaults so the page keeps working.
+        this.settings.lattice = DEFAULT_LATTICE;
+        this.worlds.push(this.createWorld(Model.Thesis, MODEL_NAMES[Model.Thesis]));
+      }
+    }
+    this.worlds[0]!.scene.add(this.vrPanel.mesh);
+    this.vrPanel.mesh.position.set(SIM_ROOT_IN_ROOM.p[0] + 0.1, SIM_ROOT_IN_ROOM.p[1] + 0.55, SIM_ROOT_IN_ROOM.p[2] - 0.4);
+    if (!Number.isNaN(this.settings.reposeDeg)) this.applyParams();
+    this.applyShadows();
+    this.afterReset();
+    this.labels.replaceChildren(...(this.worlds.length > 1 ? this.worlds.map((w) => h('div', { class: 'label' }, w.label)) : []));
+  }
+
+  private readDefaultParams(): void {
+    const sim = this.primary.sim;
+    this.settings.reposeDeg = sim.getParam(Param.ReposeAngleDeg);
+    this.settings.muStatic = sim.getParam(Param.MuStatic);
+    this.settings.muKinetic = sim.getParam(Param.MuKinetic);
+  }
+
+  private applyParams(): void {
+    for (const w of this.worlds) {
+      try {
+        w.sim.setParam(Param.ReposeAngleDeg, this.settings.reposeDeg);
+        w.sim.setParam(Param.MuStatic, this.settings.muStatic);
+        w.sim.setParam(Param.MuKinetic, this.settings.muKinetic);
+      } catch (e) {
+        this.hud.showError((e as Error).message);
+      }
+    }
+  }
+
+  private applyShadows(): void {
+    this.stage.renderer.shadowMap.enabled = this.settings.shadows;
+    for (const w of this.worlds) {
+      w.scene.traverse((o) => {
+        const m = o as THREE.Mesh;
+        if (m.isMesh && m.material) (Array.isArray(m.material) ? m.material : [m.material]).forEach((mat) => (mat.needsUpdate = true));
+      });
+    }
+  }
+
+  resetRice(): void {
+    for (const w of this.worlds) w.sim.reset(this.settings.seed);
+    this.afterReset();
+  }
+
+  private afterReset(): void {
+    this.stopReplay();
+    this.control.level();
+    this.control.setAbsolute(null, 'none');
+    this.driver.snapTo({ p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] });
+    this.stepper.reset();
+    this.stepError = null;
+    for (const w of this.worlds) w.view.update();
+  }
+
+  // ---- frame ------------------------------------------------------------------------------
+
+  private frame(time: number, xrFrame?: XRFrame): void {
+    if (this.contextLost) return;
+    const dt = this.lastTime < 0 ? 0 : (time - this.lastTime) / 1000;
+    this.lastTime = time;
+    if (dt > 0) this.fps += (1 / dt - this.fps) * Math.min(1, dt * 2);
+    const renderer = this.stage.renderer;
+
+    // 1. polled devices
+    this.keyboard.poll(this.control, dt);
+    this.gamepad.poll(typeof navigator.getGamepads === 'function' ? navigator.getGamepads() : [], this.control, dt);
+    if (xrFrame && renderer.xr.isPresenting) {
+      const ref = renderer.xr.getReferenceSpace();
+      if (ref) this.xr.poll(xrFrame, ref, SIM_ROOT_IN_ROOM, this.control);
+      this.pollStudyStick();
+    }
+
+    // 2. fixed simulation steps
+    const t0 = performance.now();
+    const { steps } = this.stepper.advance(dt, (h) => this.simStep(h));
+    if (steps > 0) this.msPerStep += ((performance.now() - t0) / steps - this.msPerStep) * 0.1;
+
+    // 3. views, HUD, render
+    for (const w of this.worlds) w.view.update();
+    if (!renderer.xr.isPresenting) this.stage.controls.update();
+    this.updateHud(time);
+    this.stage.render(renderer.xr.isPresenting ? [this.primary.scene] : this.worlds.map((w) => w.scene));
+  }
+
+  private simStep(h: number): void {
+    if (this.stepError) return;
+    let pose: Pose;
+    if (this.player) {
+      this.player.t += h;
+      const p = this.player.player.sample(this.player.t);
+      pose = p ?? this.driver.current();
+      this.driver.snapTo(pose);
+      if (this.player.player.done(this.player.t)) {
+        toast(`Replay of ${this.player.name} finished.`);
+        this.stopReplay();
+      }
+    } else {
+      pose = this.driver.update(this.control, h);
+    }
+    try {
+      for (const w of this.worlds) w.sim.step(h, pose);
+    } catch (e) {
+      // Should not happen (inputs are filtered); stop stepping rather than spam errors.
+      this.stepError = (e as Error).message;
+      this.hud.showError(`Simulation stopped: ${this.stepError}`);
+      return;
+    }
+    this.recorder?.push(this.primary.sim.time(), pose);
+  }
+
+  private pollStudyStick(): void {
+    if (!this.study.open) return;
+    const x = this.xr.stickX;
+    // One nudge per deflection: the stick must come back to centre before the next.
+    if (Math.abs(x) > 0.6 && this.stickLatch === 0) {
+      this.stickLatch = Math.sign(x);
+      this.study.nudgeScore(this.stickLatch);
+    } else if (Math.abs(x) < 0.3) {
+      this.stickLatch = 0;
+    }
+  }
+
+  private updateHud(now: number): void {
+    const w = this.primary;
+    const v: Volumes = w.sim.volumes();
+    const status = this.player
+      ? `▶ replaying ${this.player.name} (${this.player.t.toFixed(1)} / ${this.player.player.duration.toFixed(1)} s)`
+      : this.recorder
+        ? `● recording (${this.recorder.duration.toFixed(1)} s)`
+        : '';
+    this.hud.update(
+      {
+        volumes: v,
+        fps: this.fps,
+        msPerStep: this.msPerStep,
+        latticePoints: w.sim.latticeLen(Body.Pan),
+        model: this.worlds.map((x) => x.label).join(' | ') + (this.opts.fake ? ' (stand-in)' : ''),
+        device: this.control.lastDevice,
+        simTime: w.sim.time(),
+        status,
+      },
+      now,
+    );
+  }
+
+  // ---- buttons, recordings, XR ------------------------------------------------------------
+
+  private buildButtons(): void {
+    this.vrButton = this.hud.addButton('Enter VR', 'enter-vr', () => void this.toggleVR());
+    this.vrButton.disabled = true;
+    this.vrButton.title = 'Checking for a VR headset…';
+    void this.checkVR();
+    if (PhoneInput.available() && ('ontouchstart' in window || new URLSearchParams(location.search).has('phone'))) {
+      const b = this.hud.addButton('Use phone as handle', 'phone', () => {
+        if (this.phone.enabled) {
+          this.phone.recalibrate();
+          toast('Level re-calibrated: hold the phone flat, top away from you.');
+          return;
+        }
+        void this.phone.enable().then((err) => {
+          if (err) toast(err);
+          else {
+            b.textContent = 'Re-level phone';
+            toast('Phone active: roll right to pour onto the plate.');
+          }
+        });
+      });
+    }
+    this.recordButton = this.hud.addButton('● Record', 'record', () => this.toggleRecording());
+    const file = h('input', { type: 'file', accept: '.jsonl,.json,.txt', 'data-testid': 'recording-file', style: 'display:none' });
+    file.addEventListener('change', () => {
+      const f = file.files?.[0];
+      if (f) void f.text().then((t) => this.startReplay(t, f.name));
+      file.value = '';
+    });
+    this.hud.buttons.append(file);
+    this.hud.addButton('Load recording…', 'load-recording', () => file.click());
+    this.hud.addButton('User study', 'study', () => this.study.toggle());
+  }
+
+  private async checkVR(): Promise<void> {
+    const xr = navigator.xr;
+    let ok = false;
+    try {
+      ok = !!xr && (await xr.isSessionSupported('immersive-vr'));
+    } catch {
+      ok = false;
+    }
+    this.vrButton.disabled = !ok;
+    this.vrButton.title = ok ? 'Hold a controller as the pan handle' : window.isSecureContext ? 'No VR headset found' : 'WebXR needs HTTPS (try npm run serve -- --lan)';
+    if (!ok) this.vrButton.textContent = 'VR not available';
+  }
+
+  private async toggleVR(): Promise<void> {
+    const r = this.stage.renderer;
+    const current = r.xr.getSession();
+    if (current) {
+      await current.end();
+      return;
+    }
+    try {
+      const session = await navigator.xr!.requestSession('immersive-vr', { optionalFeatures: ['local-floor', 'bounded-floor'] });
+      session.addEventListener('end', () => this.onXREnd());
+      await r.xr.setSession(session);
+      this.xr.reset();
+      this.vrButton.textContent = 'Exit VR';
+      document.body.classList.add('in-xr');
+    } catch (e) {
+      toast(`Could not enter VR: ${(e as Error).message}`);
+    }
+  }
+
+  /** The session ended (user, headset removed, or tracking/system loss): back to the desktop. */
+  private onXREnd(): void {
+    document.body.classList.remove('in-xr');
+    this.vrButton.textContent = 'Enter VR';
+    this.xr.reset();
+    // Hand the pan back to the smoothed desktop control from where it is now (no jump).
+    this.control.setAbsolute(null, 'none');
+    this.driver.snapTo(this.driver.current());
+    this.control.level();
+    this.lastTime = -1;
+    this.stage.resize();
+  }
+
+  private toggleRecording(): void {
+    if (this.recorder) {
+      const rec = this.recorder;
+      this.recorder = null;
+      this.recordButton.textContent = '● Record';
+      if (rec.length === 0) return;
+      const name = `chahan-${new Date().toISOString().replace(/[:.]/g, '-')}.jsonl`;
+      download(name, rec.text(), 'application/x-ndjson');
+      toast(`Saved ${rec.length} samples (${rec.duration.toFixed(1)} s) as ${name}.`);
+    } else {
+      this.stopReplay();
+      const preset = latticePreset(this.settings.lattice);
+      this.recorder = new Recorder({ hz: 1 / SIM_DT, lattice: preset.key, model: this.settings.model, rice_m3: this.settings.riceML * 1e-6, seed: this.settings.seed });
+      this.recordButton.textContent = '■ Stop & download';
+    }
+  }
+
+  /** Replays a recording live: fresh rice, poses from the file at simulation time. */
+  startReplay(text: string, name: string): void {
+    let rec: Recording;
+    try {
+      rec = parseRecording(text);
+      if (rec.samples.length === 0) throw new Error('the recording has no samples');
+    } catch (e) {
+      toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
+      return;
+    }
+    this.resetRice();
+    const player = new RecordingPlayer(rec);
+    this.player = { player, t: 0, name };
+    const first = player.sample(0);
+    if (first) this.driver.snapTo(first);
+    toast(`Replaying ${name} (${player.duration.toFixed(1)} s).`);
+  }
+
+  stopReplay(): void {
+    if (!this.player) return;
+    this.player = null;
+    // Continue from where the replay left the pan; the control's targets take over smoothly.
+    const p = this.driver.current();
+    this.driver.snapTo(p);
+  }
+
+  private async loadShippedRecordings(): Promise<void> {
+    let names: string[] = [];
+    try {
+      const r = await fetch('recordings/index.json');
+      if (r.ok) names = ((await r.json()) as { files?: string[] }).files ?? [];
+    } catch {
+      names = [];
+    }
+    if (names.length === 0) return;
+    const sel = h('select', { 'data-testid': 'shipped-recordings', title: 'Replay a shipped recording' }, h('option', { value: '' }, 'Shipped recordings…'), ...names.map((n) => h('option', { value: n }, n)));
+    sel.addEventListener('change', () => {
+      const n = sel.value;
+      sel.value = '';
+      sel.blur();
+      if (!n) return;
+      void fetch(`recordings/${encodeURIComponent(n)}`)
+        .then((r) => (r.ok ? r.text() : Promise.reject(new Error(`HTTP ${r.status}`))))
+        .then((t) => this.startReplay(t, n))
+        .catch((e: Error) => toast(`Cannot load ${n}: ${e.message}`));
+    });
+    this.hud.buttons.append(sel);
+  }
+
+  private setupDragAndDrop(): void {
+    window.addEventListener('dragover', (e) => {
+      e.preventDefault();
+      document.body.classList.add('dropping');
+    });
+    window.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
+    window.addEventListener('drop', (e) => {
+      e.preventDefault();
+      document.body.classList.remove('dropping');
+      const f = e.dataTransfer?.files?.[0];
+      if (f) void f.text().then((t) => this.startReplay(t, f.name));
+    });
+  }
+
+  private setupContextLoss(): void {
+    const canvas = this.stage.renderer.domElement;
+    canvas.addEventListener('webglcontextlost', (e) => {
+      e.preventDefault(); // allows the browser to restore the context
+      this.contextLost = true;
+      showFatal('The graphics context was lost', 'The GPU reset or the browser reclaimed it. Chahan will continue when it comes back; if it does not, reload the page.', [
+        { label: 'Reload', run: () => location.reload() },
+      ]);
+    });
+    canvas.addEventListener('webglcontextrestored', () => {
+      // three.js re-uploads geometry/textures on restore; the page state is kept.
+      this.contextLost = false;
+      this.lastTime = -1;
+      document.getElementById('fatal')?.remove();
+      toast('Graphics restored.');
+    });
+  }
+
+  /** Test/automation hook (also handy in the console). */
+  debugState(): { volumes: Volumes; pose: Pose; device: string; presenting: boolean; rejected: number; stepError: string | null } {
+    return {
+      volumes: this.primary.sim.volumes(),
+      pose: this.driver.current(),
+      device: this.control.lastDevice,
+      presenting: this.stage.renderer.xr.isPresenting,
+      rejected: this.xr.rejected,
+      stepError: this.stepError,
+    };
+  }
+}

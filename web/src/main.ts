@@ -1,0 +1,68 @@
+/**
+ * Boot: check the browser can run Chahan at all, optionally install the WebXR emulator, load the
+ * model, start the app. Every failure ends in a readable message on the page, never a blank one.
+ *
+ * Query flags: ?quality=low (small shadow maps, pixel ratio 1: tests and weak GPUs),
+ * ?iwer=1 (emulate a Meta Quest 3 with iwer, for development and tests), ?fake=1 (TypeScript
+ * stand-in model instead of chahan.wasm, for scene work without a Rust toolchain).
+ */
+import './style.css';
+import { ChahanModule } from './wasm/chahan';
+import { showFatal } from './ui/messages';
+import { webgl2Problem } from './scene/stage';
+
+declare global {
+  interface Window {
+    __chahan?: unknown;
+    __chahanXR?: unknown;
+  }
+}
+
+async function boot(): Promise<void> {
+  const params = new URLSearchParams(location.search);
+  if (typeof WebAssembly !== 'object' || typeof WebAssembly.instantiate !== 'function') {
+    showFatal('WebAssembly is not available', 'Chahan’s granular model runs as WebAssembly, which this browser does not support or has disabled. Please use a current Chrome, Edge, Firefox or Safari.');
+    return;
+  }
+  const glProblem = webgl2Problem();
+  if (glProblem) {
+    showFatal('WebGL2 is not available', `${glProblem} Please use a current browser with hardware acceleration enabled.`);
+    return;
+  }
+  if (params.get('iwer') === '1') {
+    // Installed before the app asks navigator.xr anything. forceInstall: Chromium ships its own
+    // navigator.xr, which would otherwise win.
+    const { XRDevice, metaQuest3 } = await import('iwer');
+    const device = new XRDevice(metaQuest3);
+    device.installRuntime({ forceInstall: true });
+    window.__chahanXR = device;
+  }
+  const loading = document.getElementById('loading');
+  let module: ChahanModule;
+  const fake = params.get('fake') === '1';
+  try {
+    if (fake) {
+      const { createFakeAbi } = await import('./wasm/fake-abi');
+      module = ChahanModule.fromExports(createFakeAbi());
+    } else {
+      module = await ChahanModule.load(new URL('chahan.wasm', document.baseURI));
+    }
+  } catch (e) {
+    loading?.remove();
+    showFatal('The rice model could not be loaded', `${(e as Error).message}. If you are running from source, build it first with “npm run build:wasm” (needs the Rust wasm32 target).`, [
+      { label: 'Retry', run: () => location.reload() },
+    ]);
+    return;
+  }
+  const { App } = await import('./app');
+  const app = new App(module, { quality: params.get('quality') === 'low' ? 'low' : 'high', fake }, document.getElementById('app')!);
+  window.__chahan = app;
+  loading?.remove();
+  document.body.dataset.ready = '1';
+}
+
+boot().catch((e: unknown) => {
+  console.error(e);
+  document.getElementById('loading')?.remove();
+  showFatal('Chahan failed to start', e instanceof Error ? e.message : String(e), [{ label: 'Reload', run: () => location.reload() }]);
+});

@@ -1,0 +1,188 @@
+/**
+ * The rice heightfield of one body, drawn with the model's own triangles.
+ *
+ * Positions come from lattice_xz + mesh_height each frame; normals are recomputed per frame on
+ * the typed arrays (three's computeVertexNormals allocates per vertex; at 100 000 points that is
+ * too slow). Where the model reports (almost) no rice the fragment is discarded, so the bare pan
+ * floor shows instead of a z-fighting film on it.
+ */
+import * as THREE from 'three';
+import type { BodyFrame } from '../wasm/chahan';
+import type { RiceTextures } from './textures';
+
+/** Rice thinner than this, m, counts as bare floor. */
+const EMPTY_BELOW_M = 0.0006;
+/** The mesh floats this far above the floor so that thin films do not z-fight with it. */
+const LIFT_M = 0.0004;
+
+/** Patches a built-in material so fragments where vFill < 0.5 (no rice) are discarded. */
+function patchFillDiscard(m: THREE.Material, key: string): void {
+  m.onBeforeCompile = (shader) => {
+    shader.vertexShader = shader.vertexShader
+      .replace('#include <common>', '#include <common>\nattribute float aFill;\nvarying float vFill;')
+      .replace('#include <begin_vertex>', '#include <begin_vertex>\nvFill = aFill;');
+    shader.fragmentShader = shader.fragmentShader
+      .replace('#include <common>', '#include <common>\nvarying float vFill;')
+      .replace('#include <clipping_planes_fragment>', '#include <clipping_planes_fragment>\nif (vFill < 0.5) discard;');
+  };
+  // Distinct program key: the patched shader must not be shared with unpatched materials.
+  m.customProgramCacheKey = () => key;
+}
+
+/** Shadow-pass material with the same discard, so bare floor casts no rice shadow. */
+export function makeRiceDepthMaterial(): THREE.MeshDepthMaterial {
+  const m = new THREE.MeshDepthMaterial();
+  patchFillDiscard(m, 'chahan-rice-depth');
+  return m;
+}
+
+export function makeRiceMaterial(tex: RiceTextures): THREE.MeshStandardMaterial {
+  const m = new THREE.MeshStandardMaterial({
+    map: tex.map,
+    bumpMap: tex.bump,
+    bumpScale: 1.6,
+    roughness: 0.55,
+    metalness: 0.0,
+    color: 0xffffff,
+    side: THREE.FrontSide,
+  });
+  patchFillDiscard(m, 'chahan-rice');
+  return m;
+}
+
+export class HeightfieldMesh {
+  readonly mesh: THREE.Mesh;
+  private readonly geometry = new THREE.BufferGeometry();
+  private count = -1;
+  private triCount = -1;
+  private position = new Float32Array(0);
+  private normal = new Float32Array(0);
+  private fill = new Float32Array(0);
+
+  constructor(
+    material: THREE.Material,
+    private readonly tileM: number,
+    private readonly depthMaterial?: THREE.Material,
+  ) {
+    this.mesh = new THREE.Mesh(this.geometry, material);
+    this.mesh.castShadow = true;
+    this.mesh.receiveShadow = true;
+    // Bounds change every frame; culling by a stale sphere would pop the rice in and out.
+    this.mesh.frustumCulled = false;
+    if (depthMaterial) this.mesh.customDepthMaterial = depthMaterial;
+  }
+
+  update(frame: BodyFrame): void {
+    const n = frame.count;
+    const triCount = frame.triangles.length / 3;
+    if (n !== this.count) this.rebuild(frame);
+    else if (triCount !== this.triCount) this.setIndex(frame.triangles, frame.latticeXZ);
+    const pos = this.position;
+    const xz = frame.latticeXZ;
+    const h = frame.meshHeight;
+    const fill = this.fill;
+    for (let i = 0; i < n; i++) {
+      const hi = h[i]!;
+      pos[3 * i] = xz[2 * i]!;
+      pos[3 * i + 1] = (hi > 0 ? hi : 0) + LIFT_M;
+      pos[3 * i + 2] = xz[2 * i + 1]!;
+      fill[i] = hi > EMPTY_BELOW_M ? 1 : 0;
+    }
+    computeNormals(pos, this.geometry.index!.array as Uint32Array, this.normal);
+    const g = this.geometry;
+    (g.getAttribute('position') as THREE.BufferAttribute).needsUpdate = true;
+    (g.getAttribute('normal') as THREE.BufferAttribute).needsUpdate = true;
+    (g.getAttribute('aFill') as THREE.BufferAttribute).needsUpdate = true;
+    this.mesh.visible = n > 0 && triCount > 0;
+  }
+
+  private rebuild(frame: BodyFrame): void {
+    const n = frame.count;
+    this.count = n;
+    this.position = new Float32Array(3 * n);
+    this.normal = new Float32Array(3 * n);
+    this.fill = new Float32Array(n);
+    const uv = new Float32Array(2 * n);
+    for (let i = 0; i < n; i++) {
+      // Planar mapping in body-local metres: the texture keeps its real-world grain size.
+      uv[2 * i] = frame.latticeXZ[2 * i]! / this.tileM;
+      uv[2 * i + 1] = frame.latticeXZ[2 * i + 1]! / this.tileM;
+    }
+    const g = this.geometry;
+    g.setAttribute('position', new THREE.BufferAttribute(this.position, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('normal', new THREE.BufferAttribute(this.normal, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('aFill', new THREE.BufferAttribute(this.fill, 1).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('uv', new THREE.BufferAttribute(uv, 2));
+    this.setIndex(frame.triangles, frame.latticeXZ);
+  }
+
+  private setIndex(tris: Uint32Array, xz: Float32Array): void {
+    this.triCount = tris.length / 3;
+    // Copy (the model's buffer is only valid until its next step) and wind every triangle
+    // counter-clockwise seen from +y, so front faces look up whatever order the model uses.
+    const idx = tris.slice();
+    for (let t = 0; t < idx.length; t += 3) {
+      const a = idx[t]!;
+      const b = idx[t + 1]!;
+      const c = idx[t + 2]!;
+      const abx = xz[2 * b]! - xz[2 * a]!;
+      const abz = xz[2 * b + 1]! - xz[2 * a + 1]!;
+      const acx = xz[2 * c]! - xz[2 * a]!;
+      const acz = xz[2 * c + 1]! - xz[2 * a + 1]!;
+      if (abz * acx - abx * acz < 0) {
+        idx[t + 1] = c;
+        idx[t + 2] = b;
+      }
+    }
+    this.geometry.setIndex(new THREE.BufferAttribute(idx, 1));
+  }
+
+  dispose(): void {
+    this.geometry.dispose();
+    this.depthMaterial?.dispose();
+  }
+}
+
+/** Area-weighted vertex normals (unnormalised face cross products summed, then normalised). */
+export function computeNormals(pos: Float32Array, tris: Uint32Array, out: Float32Array): void {
+  out.fill(0);
+  for (let t = 0; t < tris.length; t += 3) {
+    const a = 3 * tris[t]!;
+    const b = 3 * tris[t + 1]!;
+    const c = 3 * tris[t + 2]!;
+    const abx = pos[b]! - pos[a]!;
+    const aby = pos[b + 1]! - pos[a + 1]!;
+    const abz = pos[b + 2]! - pos[a + 2]!;
+    const acx = pos[c]! - pos[a]!;
+    const acy = pos[c + 1]! - pos[a + 1]!;
+    const acz = pos[c + 2]! - pos[a + 2]!;
+    let nx = aby * acz - abz * acy;
+    let ny = abz * acx - abx * acz;
+    let nz = abx * acy - aby * acx;
+    // The model's winding is not assumed: orient every face normal upward (+y, body-local).
+    if (ny < 0) {
+      nx = -nx;
+      ny = -ny;
+      nz = -nz;
+    }
+    out[a]! += nx;
+    out[a + 1]! += ny;
+    out[a + 2]! += nz;
+    out[b]! += nx;
+    out[b + 1]! += ny;
+    out[b + 2]! += nz;
+    out[c]! += nx;
+    out[c + 1]! += ny;
+    out[c + 2]! += nz;
+  }
+  for (let i = 0; i < out.length; i += 3) {
+    const l = Math.hypot(out[i]!, out[i + 1]!, out[i + 2]!);
+    if (l > 0) {
+      out[i]! /= l;
+      out[i + 1]! /= l;
+      out[i + 2]! /= l;
+    } else {
+      out[i + 1] = 1;
+    }
+  }
+}

@@ -1,0 +1,96 @@
+/**
+ * SimView: everything drawn from one ChahanSim, parented to a group in the sim world frame.
+ *
+ *   pan rig     (body 0 pose): pan mesh, rice heightfield, existence-probability grains
+ *   plate rig   (body 1 pose): plate mesh, its heightfield (the pile), its grains
+ *   counter rig (body 2 pose): spilled rice heightfield + grains (no container mesh)
+ *   free-fall grains (world frame)
+ *
+ * update() is called once per rendered frame after the simulation steps: it re-reads the
+ * model's buffers through the bridge's views (valid until the next step) and copies them into
+ * GPU buffers; nothing here keeps a view across frames.
+ */
+import * as THREE from 'three';
+import { Body, type ChahanSim } from '../wasm/chahan';
+import { buildPan, buildPlate } from './containers';
+import { GrainInstances } from './grains';
+import { HeightfieldMesh, makeRiceDepthMaterial, makeRiceMaterial } from './heightfield';
+import type { RiceTextures } from './textures';
+
+export interface SimViewOptions {
+  grainShadows: boolean;
+}
+
+class BodyRig {
+  readonly group = new THREE.Group();
+  readonly field: HeightfieldMesh;
+  readonly grains: GrainInstances;
+  constructor(material: THREE.Material, tileM: number, salt: number, grainShadows: boolean) {
+    this.field = new HeightfieldMesh(material, tileM, makeRiceDepthMaterial());
+    this.group.add(this.field.mesh);
+    this.grains = new GrainInstances(this.group, 512, salt, grainShadows);
+  }
+  setPose(pose: Float64Array): void {
+    this.group.position.set(pose[0]!, pose[1]!, pose[2]!);
+    this.group.quaternion.set(pose[3]!, pose[4]!, pose[5]!, pose[6]!).normalize();
+  }
+  dispose(): void {
+    this.field.dispose();
+    this.grains.dispose();
+  }
+}
+
+export class SimView {
+  readonly root = new THREE.Group();
+  private readonly rigs: BodyRig[];
+  private readonly ff: GrainInstances;
+  private readonly material: THREE.MeshStandardMaterial;
+  readonly panMesh: THREE.Group;
+  readonly plateMesh: THREE.Group;
+
+  constructor(
+    readonly sim: ChahanSim,
+    tex: RiceTextures,
+    opts: SimViewOptions,
+  ) {
+    this.root.name = 'sim-view';
+    this.material = makeRiceMaterial(tex);
+    this.rigs = [0, 1, 2].map((b) => new BodyRig(this.material, tex.tileM, 100 * b, opts.grainShadows));
+    for (const r of this.rigs) this.root.add(r.group);
+    this.panMesh = buildPan(sim.shape(Body.Pan));
+    this.rigs[Body.Pan]!.group.add(this.panMesh);
+    const platePose = sim.body(Body.Plate).pose;
+    this.plateMesh = buildPlate(sim.shape(Body.Plate), platePose[1]!);
+    this.rigs[Body.Plate]!.group.add(this.plateMesh);
+    this.ff = new GrainInstances(this.root, 1024, 999, opts.grainShadows);
+    this.update();
+  }
+
+  update(): void {
+    for (const b of [Body.Pan, Body.Plate, Body.Counter]) {
+      const frame = this.sim.body(b);
+      const rig = this.rigs[b]!;
+      rig.setPose(frame.pose);
+      rig.field.update(frame);
+      rig.grains.update(frame.ep, frame.epCount);
+    }
+    const ff = this.sim.freeFall();
+    this.ff.update(ff.data, ff.count);
+  }
+
+  /** The pan rig (follows the pan's pose), e.g. to attach a label or the XR controller model. */
+  get panRig(): THREE.Group {
+    return this.rigs[Body.Pan]!.group;
+  }
+
+  dispose(): void {
+    for (const r of this.rigs) r.dispose();
+    this.ff.dispose();
+    this.material.dispose();
+    this.root.traverse((o) => {
+      const m = o as THREE.Mesh;
+      if (m.isMesh) m.geometry.dispose();
+    });
+    this.root.removeFromParent();
+  }
+}

@@ -1,0 +1,185 @@
+/**
+ * The study's HTML panel: setup (participant id, condition order), task instructions with
+ * Next/Done, the 7-point questions, and the CSV download. Everything the experimenter needs is
+ * on this panel; the same text is mirrored on a panel inside VR (see vr-panel.ts).
+ */
+import type { Volumes } from '../wasm/chahan';
+import { download, h } from '../ui/dom';
+import { QUESTIONS, SCALE_ANCHORS, StudySession, TASKS, type StudyContext } from './session';
+
+export interface StudyHost {
+  /** Switch the simulation to a condition's model (fresh rice). */
+  startCondition(model: string): void;
+  /** Fresh rice in the pan (before each task). */
+  resetRice(): void;
+  volumes(): Volumes;
+  context(): StudyContext;
+  /** The text shown, mirrored into VR; null when the study panel is closed. */
+  mirror(view: StudyMirror | null): void;
+}
+
+export interface StudyMirror {
+  title: string;
+  body: string;
+  /** For questions: anchors to show and whether the stick chooses a score. */
+  question: boolean;
+}
+
+export const CONDITION_ORDERS: Record<string, string[]> = {
+  'thesis → lattice-only': ['thesis', 'lattice-only [14]'],
+  'lattice-only → thesis': ['lattice-only [14]', 'thesis'],
+  'thesis only': ['thesis'],
+  'lattice-only only': ['lattice-only [14]'],
+};
+
+export class StudyPanel {
+  readonly root: HTMLElement;
+  private session: StudySession | null = null;
+  private currentCondition = -1;
+  /** Score highlighted by the VR thumbstick. */
+  vrScore = 4;
+
+  constructor(
+    parent: HTMLElement,
+    private readonly host: StudyHost,
+  ) {
+    this.root = h('div', { id: 'study', 'data-testid': 'study-panel', hidden: true });
+    parent.append(this.root);
+  }
+
+  get open(): boolean {
+    return !this.root.hidden;
+  }
+
+  toggle(): void {
+    if (this.open) this.close();
+    else this.showSetup();
+  }
+
+  close(): void {
+    this.root.hidden = true;
+    this.session = null;
+    this.host.mirror(null);
+  }
+
+  private render(...children: (Node | string)[]): void {
+    this.root.replaceChildren(
+      h('button', { type: 'button', class: 'close', title: 'Close the study', onclick: () => this.close() }, '×'),
+      ...children,
+    );
+    this.root.hidden = false;
+  }
+
+  showSetup(): void {
+    const id = h('input', { type: 'text', 'data-testid': 'study-participant', placeholder: 'e.g. P01', required: true });
+    const order = h('select', { 'data-testid': 'study-order' }, ...Object.keys(CONDITION_ORDERS).map((k) => h('option', { value: k }, k)));
+    const start = h('button', { type: 'button', 'data-testid': 'study-start' }, 'Start study');
+    start.addEventListener('click', () => {
+      const pid = id.value.trim();
+      if (!pid) {
+        id.focus();
+        return;
+      }
+      const models = CONDITION_ORDERS[order.value] ?? ['thesis'];
+      this.session = new StudySession(pid, models.map((model) => ({ model })));
+      this.currentCondition = -1;
+      this.show();
+    });
+    this.render(
+      h('h2', {}, 'User study (thesis §4.3)'),
+      h('p', {}, 'Per condition: free play, the spill task, the overall task, then 7-point naturalness questions. Answers download as CSV at the end (and stay in this browser’s storage).'),
+      h('label', {}, 'Participant ID ', id),
+      h('label', {}, 'Condition order ', order),
+      h('p', { class: 'hint' }, 'Counterbalance: alternate the order between participants.'),
+      start,
+    );
+    this.host.mirror({ title: 'User study', body: 'The experimenter is setting up the study.', question: false });
+  }
+
+  private show(): void {
+    const s = this.session;
+    if (!s) return;
+    const step = s.step;
+    const { index, total } = s.progress;
+    const progress = h('div', { class: 'progress' }, `Step ${Math.min(index + 1, total)} of ${total}`);
+    if (step.kind === 'task') {
+      if (step.condition !== this.currentCondition) {
+        this.currentCondition = step.condition;
+        this.host.startCondition(s.condition(step.condition).model);
+      } else {
+        this.host.resetRice();
+      }
+      s.beginTask(this.host.context());
+      const t = TASKS[step.task];
+      const label = step.task === 'free-play' ? 'Next' : 'Done';
+      const btn = h('button', { type: 'button', 'data-testid': 'study-next' }, label);
+      btn.addEventListener('click', () => this.primary());
+      this.render(progress, h('h2', {}, t.en), h('p', { class: 'ja' }, t.ja), h('p', {}, t.detail), h('p', { class: 'hint' }, `Condition ${step.condition + 1}`), btn);
+      this.host.mirror({ title: `${t.en}\n${t.ja}`, body: `${t.detail}\n\nPress A/X when done.`, question: false });
+    } else if (step.kind === 'question') {
+      const q = QUESTIONS[step.question]!;
+      const scale = h('div', { class: 'scale' });
+      for (let score = 1; score <= 7; score++) {
+        const anchor = SCALE_ANCHORS.find((a) => a.score === score);
+        const b = h('button', { type: 'button', 'data-testid': `score-${score}`, class: 'score' }, h('b', {}, String(score)), anchor ? h('small', {}, anchor.en, h('br'), anchor.ja) : '');
+        b.addEventListener('click', () => this.answer(score));
+        scale.append(b);
+      }
+      this.vrScore = 4;
+      this.render(progress, h('h2', {}, q.en), h('p', { class: 'ja' }, q.ja), scale);
+      this.mirrorQuestion();
+    } else {
+      const csv = s.toCSV();
+      const name = `chahan-study-${safe(s.participantId)}-${new Date(s.startedAt).toISOString().replace(/[:.]/g, '-')}.csv`;
+      try {
+        localStorage.setItem(`chahan-study:${name}`, csv);
+      } catch {
+        // Storage full or disabled: the download below still has the data.
+      }
+      download(name, csv, 'text/csv;charset=utf-8');
+      const again = h('button', { type: 'button', 'data-testid': 'study-download' }, 'Download CSV again');
+      again.addEventListener('click', () => download(name, csv, 'text/csv;charset=utf-8'));
+      const next = h('button', { type: 'button', 'data-testid': 'study-new' }, 'Next participant');
+      next.addEventListener('click', () => this.showSetup());
+      this.render(h('h2', {}, 'Thank you! / ありがとうございました'), h('p', {}, `The answers were saved as ${name}.`), again, next);
+      this.host.mirror({ title: 'Thank you! / ありがとうございました', body: 'You can take off the headset.', question: false });
+    }
+  }
+
+  private mirrorQuestion(): void {
+    const s = this.session;
+    if (!s || s.step.kind !== 'question') return;
+    const q = QUESTIONS[s.step.question]!;
+    const anchors = SCALE_ANCHORS.map((a) => `${a.score} = ${a.en} / ${a.ja}`).join('\n');
+    this.host.mirror({ title: `${q.en}\n${q.ja}`, body: `${anchors}\n\nScore: ${'○'.repeat(this.vrScore - 1)}●${'○'.repeat(7 - this.vrScore)}  ${this.vrScore}\nStick ←/→ to choose, A/X to answer.`, question: true });
+  }
+
+  /** Next/Done for tasks, or confirm the highlighted score (VR A/X button). */
+  primary(): void {
+    const s = this.session;
+    if (!s) return;
+    const step = s.step;
+    if (step.kind === 'task') {
+      s.endTask(this.host.volumes());
+      this.show();
+    } else if (step.kind === 'question') {
+      this.answer(this.vrScore);
+    }
+  }
+
+  /** VR thumbstick: move the highlighted score. */
+  nudgeScore(delta: number): void {
+    if (this.session?.step.kind !== 'question') return;
+    this.vrScore = Math.max(1, Math.min(7, this.vrScore + delta));
+    this.mirrorQuestion();
+  }
+
+  private answer(score: number): void {
+    this.session?.answer(score);
+    this.show();
+  }
+}
+
+function safe(s: string): string {
+  return s.replace(/[^A-Za-z0-9_-]+/g, '_').slice(0, 40) || 'participant';
+}

@@ -1,0 +1,192 @@
+/**
+ * The thesis's user study (section 4.3) as a state machine, free of DOM and rendering so it can
+ * be unit-tested and driven from both the HTML panel and the in-VR panel.
+ *
+ * Per condition (model): free play → spill task ("spill rice onto the plate") → overall task →
+ * 7-point naturalness questions. Conditions run in the order chosen at setup (counterbalance by
+ * alternating orders across participants). Every answer becomes one CSV row carrying the
+ * condition, timestamps, task durations and the volumes spilled, so the CSV alone is the data set.
+ */
+import type { Volumes } from '../wasm/chahan';
+
+export const SCALE_ANCHORS = [
+  { score: 1, en: 'not natural at all', ja: '全く自然に見えない' },
+  { score: 4, en: 'natural enough to be usable as a VR system', ja: 'VRシステムとして実用に耐え得る自然さ' },
+  { score: 7, en: 'as natural as reality', ja: '現実と同程度の自然さ' },
+] as const;
+
+export interface Question {
+  id: string;
+  en: string;
+  ja: string;
+}
+
+export const QUESTIONS: Question[] = [
+  { id: 'q1-pan-motion', en: 'How natural did the motion of the rice in the pan look?', ja: 'フライパン内の米の動きはどの程度自然に見えましたか？' },
+  { id: 'q2-spilling', en: 'How natural did the rice look while spilling out of the pan?', ja: 'フライパンから米がこぼれる様子はどの程度自然に見えましたか？' },
+  { id: 'q3-plate', en: 'How natural did the rice look when it landed and piled on the plate?', ja: '皿に落ちて積もる米はどの程度自然に見えましたか？' },
+  { id: 'q4-overall', en: 'Overall, how natural did the fried rice look?', ja: '全体として、炒飯はどの程度自然に見えましたか？' },
+];
+
+export type TaskId = 'free-play' | 'spill' | 'overall';
+
+export const TASKS: Record<TaskId, { en: string; ja: string; detail: string }> = {
+  'free-play': {
+    en: 'Free play',
+    ja: '自由操作',
+    detail: 'Move and tilt the pan freely to get used to the controls. Press "Next" when ready.',
+  },
+  spill: {
+    en: 'Spill task: spill rice onto the plate',
+    ja: '課題1：米を皿にこぼしてください',
+    detail: 'Tilt the pan so that rice spills onto the plate. Press "Done" when you think enough is on the plate.',
+  },
+  overall: {
+    en: 'Overall task: toss the rice, then serve it onto the plate',
+    ja: '課題2：米を煽ってから皿に盛り付けてください',
+    detail: 'Shake/toss the rice in the pan as when cooking, then serve as much as you can onto the plate. Press "Done" when finished.',
+  },
+};
+
+export interface StudyCondition {
+  /** Model name as in the GUI: "thesis", "lattice-only [14]", ... */
+  model: string;
+}
+
+export interface StudyContext {
+  lattice: string;
+  latticePoints: number;
+  device: string;
+}
+
+interface TaskRecord {
+  startedAt: number;
+  endedAt: number;
+  volumes: Volumes | null;
+}
+
+interface Answer {
+  question: Question;
+  score: number;
+  shownAt: number;
+  answeredAt: number;
+}
+
+interface ConditionRecord {
+  condition: StudyCondition;
+  context: StudyContext | null;
+  tasks: Partial<Record<TaskId, TaskRecord>>;
+  answers: Answer[];
+}
+
+export type StudyStep =
+  | { kind: 'task'; condition: number; task: TaskId }
+  | { kind: 'question'; condition: number; question: number }
+  | { kind: 'done' };
+
+const TASK_ORDER: TaskId[] = ['free-play', 'spill', 'overall'];
+
+export class StudySession {
+  readonly startedAt: number;
+  private readonly records: ConditionRecord[];
+  private index = 0;
+  private readonly steps: StudyStep[] = [];
+  private shownAt: number;
+
+  constructor(
+    readonly participantId: string,
+    conditions: StudyCondition[],
+    private readonly now: () => number = () => Date.now(),
+  ) {
+    if (conditions.length === 0) throw new Error('the study needs at least one condition');
+    this.startedAt = now();
+    this.shownAt = this.startedAt;
+    this.records = conditions.map((condition) => ({ condition, context: null, tasks: {}, answers: [] }));
+    conditions.forEach((_, c) => {
+      for (const task of TASK_ORDER) this.steps.push({ kind: 'task', condition: c, task });
+      QUESTIONS.forEach((_, q) => this.steps.push({ kind: 'question', condition: c, question: q }));
+    });
+    this.steps.push({ kind: 'done' });
+  }
+
+  get step(): StudyStep {
+    return this.steps[this.index]!;
+  }
+
+  get progress(): { index: number; total: number } {
+    return { index: this.index, total: this.steps.length - 1 };
+  }
+
+  condition(c: number): StudyCondition {
+    return this.records[c]!.condition;
+  }
+
+  /** Call when the current task is shown (after the host reset the rice for it). */
+  beginTask(context: StudyContext): void {
+    const s = this.step;
+    if (s.kind !== 'task') throw new Error('not at a task');
+    const rec = this.records[s.condition]!;
+    rec.context ??= context;
+    rec.tasks[s.task] = { startedAt: this.now(), endedAt: Number.NaN, volumes: null };
+  }
+
+  /** Ends the current task with the volumes at that moment and moves on. */
+  endTask(volumes: Volumes): void {
+    const s = this.step;
+    if (s.kind !== 'task') throw new Error('not at a task');
+    const t = this.records[s.condition]!.tasks[s.task];
+    if (!t) throw new Error('endTask before beginTask');
+    t.endedAt = this.now();
+    t.volumes = { ...volumes };
+    this.advance();
+  }
+
+  answer(score: number): void {
+    const s = this.step;
+    if (s.kind !== 'question') throw new Error('not at a question');
+    if (!Number.isInteger(score) || score < 1 || score > 7) throw new Error(`score must be 1..7, got ${score}`);
+    this.records[s.condition]!.answers.push({ question: QUESTIONS[s.question]!, score, shownAt: this.shownAt, answeredAt: this.now() });
+    this.advance();
+  }
+
+  private advance(): void {
+    if (this.index < this.steps.length - 1) this.index++;
+    this.shownAt = this.now();
+  }
+
+  toCSV(): string {
+    const header = [
+      'participant_id', 'session_started', 'condition_index', 'model', 'lattice', 'lattice_points', 'input_device',
+      'question_id', 'question_en', 'question_ja', 'score', 'question_shown', 'answered', 'response_time_s',
+      'free_play_s', 'spill_task_s', 'overall_task_s',
+      'initial_ml', 'spill_plate_ml', 'spill_counter_ml', 'spill_air_ml', 'spill_pan_ml',
+      'overall_plate_ml', 'overall_counter_ml', 'overall_air_ml', 'overall_pan_ml',
+    ];
+    const rows = [header];
+    const iso = (t: number) => (Number.isFinite(t) ? new Date(t).toISOString() : '');
+    const dur = (t?: TaskRecord) => (t && Number.isFinite(t.endedAt) ? ((t.endedAt - t.startedAt) / 1000).toFixed(3) : '');
+    const ml = (v: number | undefined) => (v === undefined ? '' : (v * 1e6).toFixed(3));
+    this.records.forEach((rec, c) => {
+      const sp = rec.tasks.spill;
+      const ov = rec.tasks.overall;
+      for (const a of rec.answers) {
+        rows.push([
+          this.participantId, iso(this.startedAt), String(c + 1), rec.condition.model, rec.context?.lattice ?? '',
+          String(rec.context?.latticePoints ?? ''), rec.context?.device ?? '',
+          a.question.id, a.question.en, a.question.ja, String(a.score), iso(a.shownAt), iso(a.answeredAt),
+          ((a.answeredAt - a.shownAt) / 1000).toFixed(3),
+          dur(rec.tasks['free-play']), dur(sp), dur(ov),
+          ml(sp?.volumes?.initial ?? ov?.volumes?.initial),
+          ml(sp?.volumes?.plate), ml(sp?.volumes?.counter), ml(sp?.volumes?.air), ml(sp?.volumes?.pan),
+          ml(ov?.volumes?.plate), ml(ov?.volumes?.counter), ml(ov?.volumes?.air), ml(ov?.volumes?.pan),
+        ]);
+      }
+    });
+    // UTF-8 BOM so spreadsheet programs show the Japanese text correctly.
+    return '\ufeff' + rows.map((r) => r.map(csvCell).join(',')).join('\r\n') + '\r\n';
+  }
+}
+
+export function csvCell(v: string): string {
+  return /[",\r\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : v;
+}

@@ -1,0 +1,50 @@
+/**
+ * The lil-gui settings panel. It only edits a Settings object and calls back; the App decides
+ * what a change means (a new lattice or model needs a new simulation, friction does not).
+ */
+import GUI from 'lil-gui';
+import { LATTICE_PRESETS, MODEL_OPTIONS } from '../sim/presets';
+
+export interface Settings {
+  lattice: string;
+  model: string;
+  container: number;
+  compare: boolean;
+  reposeDeg: number;
+  muStatic: number;
+  muKinetic: number;
+  seed: number;
+  riceML: number;
+  shadows: boolean;
+}
+
+export interface GuiCallbacks {
+  /** The simulation must be re-created (lattice, model, container, amount, seed, compare). */
+  rebuild(): void;
+  /** Model parameters changed (applied to the running simulation). */
+  params(): void;
+  reset(): void;
+  shadows(): void;
+}
+
+export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
+  const gui = new GUI({ title: 'Chahan settings', width: 300 });
+  gui.domElement.setAttribute('data-testid', 'gui');
+  const latticeOptions = Object.fromEntries(LATTICE_PRESETS.map((p) => [p.label, p.key]));
+  const sim = gui.addFolder('Simulation');
+  sim.add(settings, 'lattice', latticeOptions).name('lattice').onFinishChange(cb.rebuild);
+  sim.add(settings, 'model', Object.keys(MODEL_OPTIONS)).name('model').onFinishChange(cb.rebuild);
+  sim.add(settings, 'container', { 'round pan (Ø 0.325 m)': 0, 'square tray': 1, 'baking dish': 2 }).name('container').onFinishChange(cb.rebuild);
+  sim.add(settings, 'compare').name('side by side: thesis | lattice-only').onFinishChange(cb.rebuild);
+  sim.add(settings, 'riceML', 100, 1500, 10).name('rice (mL)').onFinishChange(cb.rebuild);
+  sim.add(settings, 'seed', 0, 9999, 1).name('seed').onFinishChange(cb.rebuild);
+  const params = gui.addFolder('Rice');
+  params.add(settings, 'reposeDeg', 10, 60, 0.5).name('angle of repose (°)').onChange(cb.params);
+  params.add(settings, 'muStatic', 0, 1.5, 0.01).name('friction μs (floor)').onChange(cb.params);
+  params.add(settings, 'muKinetic', 0, 1.5, 0.01).name('friction μk (floor)').onChange(cb.params);
+  const view = gui.addFolder('View');
+  view.add(settings, 'shadows').name('shadows').onChange(cb.shadows);
+  gui.add({ reset: cb.reset }, 'reset').name('reset rice (R level pan)');
+  if (window.innerWidth < 700) gui.close();
+  return gui;
+}

@@ -1,0 +1,116 @@
+/**
+ * The HTML overlay: volumes (mL shown, raw m³ in data-m3 for tests and scripts), frame rate,
+ * model cost per step, lattice size, and the on-screen controls. Values are written at most
+ * ~8 times a second: the DOM is slow and numbers that change every frame are unreadable.
+ */
+import type { Volumes } from '../wasm/chahan';
+import { KEY_HELP } from '../input/keyboard';
+import { h } from './dom';
+
+export interface HudStats {
+  volumes: Volumes;
+  fps: number;
+  msPerStep: number;
+  latticePoints: number;
+  model: string;
+  device: string;
+  simTime: number;
+  status: string;
+}
+
+const PARTS = [
+  ['pan', 'in the pan'],
+  ['air', 'in the air'],
+  ['plate', 'on the plate'],
+  ['counter', 'on the counter'],
+] as const;
+
+export class Hud {
+  readonly root: HTMLElement;
+  readonly buttons: HTMLElement;
+  private readonly cells = new Map<string, HTMLElement>();
+  private readonly status: HTMLElement;
+  private readonly error: HTMLElement;
+  private last = -Infinity;
+
+  constructor(parent: HTMLElement) {
+    const rows = PARTS.map(([key, label]) => {
+      const v = h('span', { class: 'num', 'data-testid': `volume-${key}`, 'data-m3': '0' }, '–');
+      this.cells.set(key, v);
+      return h('div', { class: 'row' }, h('span', {}, label), v);
+    });
+    const stat = (key: string, label: string) => {
+      const v = h('span', { class: 'num', 'data-testid': key }, '–');
+      this.cells.set(key, v);
+      return h('div', { class: 'row' }, h('span', {}, label), v);
+    };
+    this.status = h('div', { class: 'status', 'data-testid': 'status' });
+    this.error = h('div', { class: 'error', 'data-testid': 'error', role: 'alert' });
+    this.root = h(
+      'div',
+      { id: 'hud' },
+      h('div', { class: 'title' }, '炒飯 ', h('b', {}, 'Chahan')),
+      h('div', { class: 'sub', 'data-testid': 'model' }),
+      ...rows,
+      h('hr'),
+      stat('fps', 'frames per second'),
+      stat('ms-step', 'ms per sim step'),
+      stat('lattice-points', 'lattice points'),
+      stat('device', 'input'),
+      this.status,
+      this.error,
+    );
+    this.cells.set('model', this.root.querySelector('.sub') as HTMLElement);
+    const help = h(
+      'details',
+      { id: 'help', open: window.innerWidth > 700 },
+      h('summary', {}, 'Controls'),
+      h(
+        'table',
+        {},
+        ...KEY_HELP.map(([k, v]) => h('tr', {}, h('td', { class: 'key' }, k), h('td', {}, v))),
+        h('tr', {}, h('td', { class: 'key' }, 'Gamepad'), h('td', {}, 'left stick tilt, right stick move, RT shake, A level')),
+        h('tr', {}, h('td', { class: 'key' }, 'VR'), h('td', {}, 'hold the controller as the handle; B/Y resets the rice')),
+        h('tr', {}, h('td', { class: 'key' }, 'Phone'), h('td', {}, 'flat, top away from you; roll right to pour')),
+      ),
+    );
+    this.buttons = h('div', { id: 'buttons' });
+    parent.append(this.root, help, this.buttons);
+  }
+
+  addButton(label: string, testid: string, onClick: () => void): HTMLButtonElement {
+    const b = h('button', { type: 'button', 'data-testid': testid }, label);
+    b.addEventListener('click', () => {
+      onClick();
+      b.blur(); // keep Space/arrow keys for the pan, not for re-clicking the button
+    });
+    this.buttons.append(b);
+    return b;
+  }
+
+  showError(text: string): void {
+    this.error.textContent = text;
+  }
+
+  update(s: HudStats, now: number, force = false): void {
+    if (!force && now - this.last < 120) return;
+    this.last = now;
+    for (const [key] of PARTS) {
+      const el = this.cells.get(key)!;
+      const m3 = s.volumes[key];
+      el.dataset.m3 = String(m3);
+      el.textContent = `${(m3 * 1e6).toFixed(1)} mL`;
+    }
+    this.set('fps', s.fps.toFixed(0));
+    this.set('ms-step', s.msPerStep.toFixed(2));
+    this.set('lattice-points', String(s.latticePoints));
+    this.set('device', s.device);
+    this.set('model', `${s.model} · t = ${s.simTime.toFixed(1)} s`);
+    this.status.textContent = s.status;
+  }
+
+  private set(key: string, text: string): void {
+    const el = this.cells.get(key);
+    if (el && el.textContent !== text) el.textContent = text;
+  }
+}
