@@ -1,1 +1,546 @@
+//! The stable C ABI of the Chahan model (`include/chahan.h`): plain `extern "C"` functions
+//! over an opaque handle, exported as-is by the WebAssembly module (no imports, no
+//! wasm-bindgen) and linkable from native engines. The page reads the model's buffers as
+//! typed-array views once per frame: no call per lattice point.
+//!
+//! Every entry point checks its arguments and reports failure as a status with a message;
+//! nothing here panics on bad input.
 
+#![allow(clippy::missing_safety_doc)] // the contract of each pointer is in chahan.h
+
+use std::cell::RefCell;
+
+use chahan::recording;
+use chahan::replay;
+use chahan::{Container, LatticeSpec, Model, PanPose, Params, Quat, SimConfig, Simulation, Vec3};
+
+pub const ABI_VERSION: u32 = 1;
+pub const OK: i32 = 0;
+pub const E_INVALID_ARGUMENT: i32 = -1;
+pub const E_NULL: i32 = -2;
+pub const E_PARSE: i32 = -3;
+
+/// Parameter ids of `chahan_sim_set_param`.
+pub const PARAM_REPOSE_ANGLE_DEG: u32 = 0;
+pub const PARAM_MU_STATIC: u32 = 1;
+pub const PARAM_MU_KINETIC: u32 = 2;
+
+thread_local! {
+    static CREATE_ERROR: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+fn set_create_error(msg: String) {
+    CREATE_ERROR.with(|e| *e.borrow_mut() = msg);
+}
+
+/// Render-side copies of one body's geometry, in the `f32`/`u32` layouts of chahan.h.
+struct BodyBuffers {
+    xz: Vec<f32>,
+    triangles: Vec<u32>,
+    outline: Vec<f32>,
+    pose: [f64; 7],
+}
+
+impl BodyBuffers {
+    fn new(heap: &chahan::heap::Heap, pose: &PanPose) -> BodyBuffers {
+        let l = &heap.lattice;
+        BodyBuffers {
+            xz: (0..l.len())
+                .flat_map(|i| [l.x[i] as f32, l.z[i] as f32])
+                .collect(),
+            triangles: l.triangles.iter().flatten().copied().collect(),
+            outline: heap
+                .container
+                .vertices()
+                .iter()
+                .flat_map(|v| [v[0] as f32, v[1] as f32])
+                .collect(),
+            pose: pose_array(pose),
+        }
+    }
+}
+
+fn pose_array(p: &PanPose) -> [f64; 7] {
+    let (t, q) = (p.position_m, p.orientation);
+    [t.x, t.y, t.z, q.x, q.y, q.z, q.w]
+}
+
+/// The opaque handle behind `ChahanSim*`.
+pub struct Handle {
+    sim: Simulation,
+    bodies: [BodyBuffers; 3],
+    volumes: [f64; 5],
+    error: String,
+}
+
+impl Handle {
+    fn new(sim: Simulation) -> Handle {
+        let bodies = [
+            BodyBuffers::new(sim.pan(), &sim.motion().pose),
+            BodyBuffers::new(sim.plate(), sim.plate_pose()),
+            BodyBuffers::new(sim.counter(), sim.counter_pose()),
+        ];
+        let mut h = Handle {
+            sim,
+            bodies,
+            volumes: [0.0; 5],
+            error: String::new(),
+        };
+        h.refresh();
+        h
+    }
+    fn refresh(&mut self) {
+        let v = self.sim.volumes();
+        self.volumes = [v.initial_m3, v.pan_m3, v.air_m3, v.plate_m3, v.counter_m3];
+        self.bodies[0].pose = pose_array(&self.sim.motion().pose);
+    }
+    fn heap(&self, body: u32) -> Option<&chahan::heap::Heap> {
+        match body {
+            0 => Some(self.sim.pan()),
+            1 => Some(self.sim.plate()),
+            2 => Some(self.sim.counter()),
+            _ => None,
+        }
+    }
+}
+
+/// Builds a configuration from the ABI's enums, naming what is wrong.
+pub fn config(
+    container: u32,
+    lattice_kind: u32,
+    lattice_param: f64,
+    model: u32,
+    seed: u32,
+    volume_m3: f64,
+) -> Result<SimConfig, String> {
+    let container = match container {
+        0 => Container::round_pan(),
+        1 => Container::square_tray(),
+        2 => Container::baking_dish(),
+        c => {
+            return Err(format!(
+                "unknown container preset {c} (0 round pan, 1 square tray, 2 baking dish)"
+            ))
+        }
+    };
+    if !lattice_param.is_finite() {
+        return Err(format!("lattice parameter {lattice_param} is not finite"));
+    }
+    let lattice = match lattice_kind {
+        0 if lattice_param >= 1.0 && lattice_param <= 4000.0 && lattice_param.fract() == 0.0 => {
+            LatticeSpec::Ring {
+                rings: lattice_param as u32,
+            }
+        }
+        0 => {
+            return Err(format!(
+                "ring lattice needs a whole number of rings, got {lattice_param}"
+            ))
+        }
+        1 => LatticeSpec::Square {
+            spacing_m: lattice_param,
+        },
+        k => return Err(format!("unknown lattice kind {k} (0 ring, 1 square)")),
+    };
+    let model = match model {
+        0 => Model::Thesis,
+        1 => Model::ThesisStrict,
+        2 => Model::LatticeOnly,
+        m => {
+            return Err(format!(
+                "unknown model {m} (0 thesis, 1 thesis-strict, 2 lattice-only)"
+            ))
+        }
+    };
+    Ok(SimConfig {
+        container,
+        lattice,
+        model,
+        seed: seed as u64,
+        volume_m3,
+        ..SimConfig::default()
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn chahan_abi_version() -> u32 {
+    ABI_VERSION
+}
+
+#[no_mangle]
+pub extern "C" fn chahan_sim_new(
+    container: u32,
+    lattice_kind: u32,
+    lattice_param: f64,
+    model: u32,
+    seed: u32,
+    volume_m3: f64,
+) -> *mut Handle {
+    let sim = config(
+        container,
+        lattice_kind,
+        lattice_param,
+        model,
+        seed,
+        volume_m3,
+    )
+    .and_then(|c| Simulation::new(c).map_err(|e| e.to_string()));
+    match sim {
+        Ok(sim) => {
+            set_create_error(String::new());
+            Box::into_raw(Box::new(Handle::new(sim)))
+        }
+        Err(e) => {
+            set_create_error(e);
+            std::ptr::null_mut()
+        }
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn chahan_last_create_error() -> *const u8 {
+    CREATE_ERROR.with(|e| e.borrow().as_ptr())
+}
+#[no_mangle]
+pub extern "C" fn chahan_last_create_error_len() -> u32 {
+    CREATE_ERROR.with(|e| e.borrow().len() as u32)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_free(sim: *mut Handle) {
+    if !sim.is_null() {
+        drop(Box::from_raw(sim));
+    }
+}
+
+unsafe fn handle<'a>(sim: *const Handle) -> Option<&'a Handle> {
+    sim.as_ref()
+}
+unsafe fn handle_mut<'a>(sim: *mut Handle) -> Option<&'a mut Handle> {
+    sim.as_mut()
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_reset(sim: *mut Handle, seed: u32) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    let cfg = SimConfig {
+        seed: seed as u64,
+        ..h.sim.config().clone()
+    };
+    match Simulation::new(cfg) {
+        Ok(s) => {
+            *h = Handle::new(s);
+            OK
+        }
+        Err(e) => {
+            h.error = e.to_string();
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_set_param(sim: *mut Handle, param: u32, value: f64) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    let mut p: Params = h.sim.config().params.clone();
+    match param {
+        PARAM_REPOSE_ANGLE_DEG => p.repose_angle_rad = value.to_radians(),
+        PARAM_MU_STATIC => {
+            p.mu_static = value;
+            p.mu_kinetic = p.mu_kinetic.min(value);
+        }
+        PARAM_MU_KINETIC => p.mu_kinetic = value,
+        _ => {
+            h.error = format!("unknown parameter id {param}");
+            return E_INVALID_ARGUMENT;
+        }
+    }
+    match h.sim.set_params(p) {
+        Ok(()) => OK,
+        Err(e) => {
+            h.error = e;
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_get_param(sim: *const Handle, param: u32) -> f64 {
+    let Some(h) = handle(sim) else {
+        return f64::NAN;
+    };
+    let p = &h.sim.config().params;
+    match param {
+        PARAM_REPOSE_ANGLE_DEG => p.repose_angle_rad.to_degrees(),
+        PARAM_MU_STATIC => p.mu_static,
+        PARAM_MU_KINETIC => p.mu_kinetic,
+        _ => f64::NAN,
+    }
+}
+
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn chahan_sim_step(
+    sim: *mut Handle,
+    dt_s: f64,
+    px: f64,
+    py: f64,
+    pz: f64,
+    qx: f64,
+    qy: f64,
+    qz: f64,
+    qw: f64,
+) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    let pose = PanPose::new(
+        Vec3::new(px, py, pz),
+        Quat {
+            x: qx,
+            y: qy,
+            z: qz,
+            w: qw,
+        },
+    );
+    let result = h.sim.step(dt_s, pose).map(|_| ());
+    match result {
+        Ok(()) => {
+            h.refresh();
+            OK
+        }
+        Err(e) => {
+            h.error = e.to_string();
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_last_error(sim: *const Handle) -> *const u8 {
+    handle(sim).map_or(std::ptr::null(), |h| h.error.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_last_error_len(sim: *const Handle) -> u32 {
+    handle(sim).map_or(0, |h| h.error.len() as u32)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_volumes(sim: *const Handle) -> *const f64 {
+    handle(sim).map_or(std::ptr::null(), |h| h.volumes.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_step_time_s(sim: *const Handle) -> f64 {
+    handle(sim).map_or(f64::NAN, |h| h.sim.time_s())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_lattice_len(sim: *const Handle, body: u32) -> u32 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(0, |heap| heap.lattice.len() as u32)
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_lattice_xz(sim: *const Handle, body: u32) -> *const f32 {
+    handle(sim)
+        .and_then(|h| h.bodies.get(body as usize))
+        .map_or(std::ptr::null(), |b| b.xz.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_mesh_height(sim: *const Handle, body: u32) -> *const f32 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(std::ptr::null(), |heap| heap.mesh_height_m.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_triangle_count(sim: *const Handle, body: u32) -> u32 {
+    handle(sim)
+        .and_then(|h| h.bodies.get(body as usize))
+        .map_or(0, |b| (b.triangles.len() / 3) as u32)
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_triangles(sim: *const Handle, body: u32) -> *const u32 {
+    handle(sim)
+        .and_then(|h| h.bodies.get(body as usize))
+        .map_or(std::ptr::null(), |b| b.triangles.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_spacing_m(sim: *const Handle, body: u32) -> f64 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(f64::NAN, |heap| heap.lattice.spacing_m)
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_outline_len(sim: *const Handle, body: u32) -> u32 {
+    handle(sim)
+        .and_then(|h| h.bodies.get(body as usize))
+        .map_or(0, |b| (b.outline.len() / 2) as u32)
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_outline_xz(sim: *const Handle, body: u32) -> *const f32 {
+    handle(sim)
+        .and_then(|h| h.bodies.get(body as usize))
+        .map_or(std::ptr::null(), |b| b.outline.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_wall_height_m(sim: *const Handle, body: u32) -> f64 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(f64::NAN, |heap| heap.container.wall_height_m())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_body_pose(sim: *const Handle, body: u32) -> *const f64 {
+    handle(sim)
+        .and_then(|h| h.bodies.get(body as usize))
+        .map_or(std::ptr::null(), |b| b.pose.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ep_count(sim: *const Handle, body: u32) -> u32 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(0, |heap| heap.ep_count() as u32)
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ep_particles(sim: *const Handle, body: u32) -> *const f32 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(std::ptr::null(), |heap| heap.ep_particles.as_ptr())
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ff_count(sim: *const Handle) -> u32 {
+    handle(sim).map_or(0, |h| h.sim.free_fall().particles.len() as u32)
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ff_particles(sim: *const Handle) -> *const f32 {
+    handle(sim).map_or(std::ptr::null(), |h| h.sim.free_fall().render.as_ptr())
+}
+
+#[no_mangle]
+pub extern "C" fn chahan_alloc(len: u32) -> *mut u8 {
+    let mut v = Vec::<u8>::with_capacity(len.max(1) as usize);
+    let p = v.as_mut_ptr();
+    std::mem::forget(v);
+    p
+}
+#[no_mangle]
+pub unsafe extern "C" fn chahan_free(ptr: *mut u8, len: u32) {
+    if !ptr.is_null() {
+        drop(Vec::from_raw_parts(ptr, 0, len.max(1) as usize));
+    }
+}
+
+/// Replays a recording and returns the final volumes: the same loop as `chahan replay`.
+pub fn replay_volumes(
+    text: &str,
+    cfg: SimConfig,
+    hz: f64,
+) -> Result<(u64, [f64; 5]), (i32, String)> {
+    let rec = recording::parse(text).map_err(|e| (E_PARSE, format!("recording: {e}")))?;
+    let mut sim = Simulation::new(cfg).map_err(|e| (E_INVALID_ARGUMENT, e.to_string()))?;
+    let steps = replay::replay(&mut sim, &rec, hz, |_, _| {})
+        .map_err(|e| (E_INVALID_ARGUMENT, e.to_string()))?;
+    let v = sim.volumes();
+    Ok((
+        steps,
+        [v.initial_m3, v.pan_m3, v.air_m3, v.plate_m3, v.counter_m3],
+    ))
+}
+
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn chahan_replay(
+    recording: *const u8,
+    len: u32,
+    container: u32,
+    lattice_kind: u32,
+    lattice_param: f64,
+    model: u32,
+    seed: u32,
+    volume_m3: f64,
+    hz: f64,
+    out: *mut f64,
+) -> i64 {
+    if recording.is_null() || out.is_null() {
+        set_create_error("null recording or output pointer".into());
+        return E_NULL as i64;
+    }
+    let bytes = std::slice::from_raw_parts(recording, len as usize);
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        set_create_error("recording is not UTF-8".into());
+        return E_PARSE as i64;
+    };
+    let cfg = match config(
+        container,
+        lattice_kind,
+        lattice_param,
+        model,
+        seed,
+        volume_m3,
+    ) {
+        Ok(c) => c,
+        Err(e) => {
+            set_create_error(e);
+            return E_INVALID_ARGUMENT as i64;
+        }
+    };
+    match replay_volumes(text, cfg, hz) {
+        Ok((steps, v)) => {
+            std::ptr::copy_nonoverlapping(v.as_ptr(), out, 5);
+            set_create_error(String::new());
+            steps as i64
+        }
+        Err((code, msg)) => {
+            set_create_error(msg);
+            code as i64
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn handle_round_trip_steps_and_reports_volumes() {
+        let sim = chahan_sim_new(0, 0, 10.0, 0, 7, 0.0008);
+        assert!(!sim.is_null());
+        unsafe {
+            assert_eq!(chahan_sim_lattice_len(sim, 0), 331);
+            assert_eq!(
+                chahan_sim_step(sim, 1.0 / 120.0, 0.0, 0.15, 0.0, 0.0, 0.0, 0.0, 1.0),
+                OK
+            );
+            let v = std::slice::from_raw_parts(chahan_sim_volumes(sim), 5);
+            assert!((v[1] / v[0] - 1.0).abs() < 1e-12);
+            assert_eq!(
+                chahan_sim_step(sim, f64::NAN, 0.0, 0.15, 0.0, 0.0, 0.0, 0.0, 1.0),
+                E_INVALID_ARGUMENT
+            );
+            let msg = std::slice::from_raw_parts(
+                chahan_sim_last_error(sim),
+                chahan_sim_last_error_len(sim) as usize,
+            );
+            assert!(std::str::from_utf8(msg).unwrap().contains("time step"));
+            chahan_sim_free(sim);
+        }
+    }
+
+    #[test]
+    fn bad_configuration_returns_null_with_a_reason() {
+        assert!(chahan_sim_new(9, 0, 10.0, 0, 1, 0.001).is_null());
+        let msg = unsafe {
+            std::slice::from_raw_parts(
+                chahan_last_create_error(),
+                chahan_last_create_error_len() as usize,
+            )
+        };
+        assert!(std::str::from_utf8(msg)
+            .unwrap()
+            .contains("unknown container preset 9"));
+        assert!(chahan_sim_new(0, 0, 10.0, 0, 1, f64::NAN).is_null());
+    }
+}

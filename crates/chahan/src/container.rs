@@ -16,12 +16,24 @@ pub enum ContainerError {
 impl fmt::Display for ContainerError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ContainerError::TooFewVertices(n) => write!(f, "container floor needs at least 3 vertices, got {n}"),
-            ContainerError::NonFinite { vertex } => write!(f, "container vertex {vertex} is not finite"),
-            ContainerError::Degenerate { area_m2 } => write!(f, "container floor is degenerate (area {area_m2:e} m²)"),
-            ContainerError::NotConvex { vertex } => write!(f, "container floor is not convex at vertex {vertex}"),
-            ContainerError::RepeatedVertex { vertex } => write!(f, "container vertex {vertex} repeats its neighbour"),
-            ContainerError::BadWallHeight(h) => write!(f, "container wall height {h} m must be finite and ≥ 0"),
+            ContainerError::TooFewVertices(n) => {
+                write!(f, "container floor needs at least 3 vertices, got {n}")
+            }
+            ContainerError::NonFinite { vertex } => {
+                write!(f, "container vertex {vertex} is not finite")
+            }
+            ContainerError::Degenerate { area_m2 } => {
+                write!(f, "container floor is degenerate (area {area_m2:e} m²)")
+            }
+            ContainerError::NotConvex { vertex } => {
+                write!(f, "container floor is not convex at vertex {vertex}")
+            }
+            ContainerError::RepeatedVertex { vertex } => {
+                write!(f, "container vertex {vertex} repeats its neighbour")
+            }
+            ContainerError::BadWallHeight(h) => {
+                write!(f, "container wall height {h} m must be finite and ≥ 0")
+            }
         }
     }
 }
@@ -48,7 +60,10 @@ impl Edge {
         self.offset_m - (self.normal[0] * x + self.normal[1] * z)
     }
     pub fn midpoint(&self) -> [f64; 2] {
-        [(self.start[0] + self.end[0]) * 0.5, (self.start[1] + self.end[1]) * 0.5]
+        [
+            (self.start[0] + self.end[0]) * 0.5,
+            (self.start[1] + self.end[1]) * 0.5,
+        ]
     }
     pub fn length_m(&self) -> f64 {
         libm::hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
@@ -95,9 +110,14 @@ impl Container {
                 a[0] * b[1] - b[0] * a[1]
             })
             .sum();
-        let scale: f64 = vertices.iter().map(|v| v[0].abs().max(v[1].abs())).fold(0.0, f64::max);
+        let scale: f64 = vertices
+            .iter()
+            .map(|v| v[0].abs().max(v[1].abs()))
+            .fold(0.0, f64::max);
         if area2.abs() <= 1e-12 * scale * scale || scale == 0.0 {
-            return Err(ContainerError::Degenerate { area_m2: area2.abs() * 0.5 });
+            return Err(ContainerError::Degenerate {
+                area_m2: area2.abs() * 0.5,
+            });
         }
         let mut verts = vertices.to_vec();
         if area2 < 0.0 {
@@ -106,14 +126,18 @@ impl Container {
         for i in 0..n {
             let (a, b) = (verts[i], verts[(i + 1) % n]);
             if libm::hypot(b[0] - a[0], b[1] - a[1]) <= 1e-9 * scale {
-                return Err(ContainerError::RepeatedVertex { vertex: (i + 1) % n });
+                return Err(ContainerError::RepeatedVertex {
+                    vertex: (i + 1) % n,
+                });
             }
         }
         for i in 0..n {
             let (a, b, c) = (verts[i], verts[(i + 1) % n], verts[(i + 2) % n]);
             let cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
             if cross < -1e-12 * scale * scale {
-                return Err(ContainerError::NotConvex { vertex: (i + 1) % n });
+                return Err(ContainerError::NotConvex {
+                    vertex: (i + 1) % n,
+                });
             }
         }
         let edges = (0..n)
@@ -121,10 +145,20 @@ impl Container {
                 let (a, b) = (verts[i], verts[(i + 1) % n]);
                 let len = libm::hypot(b[0] - a[0], b[1] - a[1]);
                 let normal = [(b[1] - a[1]) / len, -(b[0] - a[0]) / len];
-                Edge { start: a, end: b, normal, offset_m: normal[0] * a[0] + normal[1] * a[1] }
+                Edge {
+                    start: a,
+                    end: b,
+                    normal,
+                    offset_m: normal[0] * a[0] + normal[1] * a[1],
+                }
             })
             .collect();
-        Ok(Container { vertices: verts, edges, wall_height_m, area_m2: area2.abs() * 0.5 })
+        Ok(Container {
+            vertices: verts,
+            edges,
+            wall_height_m,
+            area_m2: area2.abs() * 0.5,
+        })
     }
 
     /// The thesis's frying pan (4.1): diameter 0.325 m, wall 0.064 m, as a 64-gon whose
@@ -190,7 +224,10 @@ impl Container {
     }
     /// Distance from (x, z) to the nearest edge line, m: `D_ij` of 3.7 (positive inside).
     pub fn inside_distance(&self, x: f64, z: f64) -> f64 {
-        self.edges.iter().map(|e| e.inside_distance(x, z)).fold(f64::INFINITY, f64::min)
+        self.edges
+            .iter()
+            .map(|e| e.inside_distance(x, z))
+            .fold(f64::INFINITY, f64::min)
     }
     /// Index of the edge nearest to (x, z).
     pub fn nearest_edge(&self, x: f64, z: f64) -> usize {
@@ -263,7 +300,10 @@ mod tests {
 
     #[test]
     fn bad_polygons_are_refused_with_a_reason() {
-        assert_eq!(Container::new(&[[0.0, 0.0], [1.0, 0.0]], 0.1), Err(ContainerError::TooFewVertices(2)));
+        assert_eq!(
+            Container::new(&[[0.0, 0.0], [1.0, 0.0]], 0.1),
+            Err(ContainerError::TooFewVertices(2))
+        );
         assert!(matches!(
             Container::new(&[[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0]], 0.1),
             Err(ContainerError::NonFinite { vertex: 2 })
@@ -273,9 +313,15 @@ mod tests {
             Err(ContainerError::Degenerate { .. })
         ));
         let dart = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.3], [1.0, 2.0]];
-        assert!(matches!(Container::new(&dart, 0.1), Err(ContainerError::NotConvex { .. })));
+        assert!(matches!(
+            Container::new(&dart, 0.1),
+            Err(ContainerError::NotConvex { .. })
+        ));
         let rep = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
-        assert!(matches!(Container::new(&rep, 0.1), Err(ContainerError::RepeatedVertex { .. })));
+        assert!(matches!(
+            Container::new(&rep, 0.1),
+            Err(ContainerError::RepeatedVertex { .. })
+        ));
         assert!(matches!(
             Container::new(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], -1.0),
             Err(ContainerError::BadWallHeight(_))

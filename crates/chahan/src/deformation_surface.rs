@@ -35,7 +35,11 @@ pub fn moments(lattice: &Lattice, height_m: &[f64]) -> GroupMoments {
     if v <= 0.0 {
         return GroupMoments::default();
     }
-    GroupMoments { volume_m3: v * a, centroid_m: [mx / v, mz / v], height_moment_m4: 0.5 * q * a }
+    GroupMoments {
+        volume_m3: v * a,
+        centroid_m: [mx / v, mz / v],
+        height_moment_m4: 0.5 * q * a,
+    }
 }
 
 /// A placed deformation surface.
@@ -75,8 +79,16 @@ impl Surface {
         } else {
             0.0
         };
-        let plate = if along <= a + self.plate_reach_m { self.plate_fraction } else { 0.0 };
-        if ellipse > plate { ellipse } else { plate }
+        let plate = if along <= a + self.plate_reach_m {
+            self.plate_fraction
+        } else {
+            0.0
+        };
+        if ellipse > plate {
+            ellipse
+        } else {
+            plate
+        }
     }
 }
 
@@ -129,10 +141,15 @@ pub fn effect(group: &GroupMoments, sm: &SurfaceMoments, s: &Surface, b: f64) ->
     let added = b * sm.volume_m2;
     let r = v / (v + added);
     let (gx, gz) = (group.centroid_m[0], group.centroid_m[1]);
-    let ahead = sm.moment_m3[0] * s.direction[0] + sm.moment_m3[1] * s.direction[1] - sm.volume_m2 * (gx * s.direction[0] + gz * s.direction[1]);
+    let ahead = sm.moment_m3[0] * s.direction[0] + sm.moment_m3[1] * s.direction[1]
+        - sm.volume_m2 * (gx * s.direction[0] + gz * s.direction[1]);
     let shift = b * ahead / (v + added);
-    let q_new = r * r * (group.height_moment_m4 + b * sm.height_cross_m3 + 0.5 * b * b * sm.square_m2);
-    PushEffect { shift_m: shift, height_moment_change_m4: q_new - group.height_moment_m4 }
+    let q_new =
+        r * r * (group.height_moment_m4 + b * sm.height_cross_m3 + 0.5 * b * b * sm.square_m2);
+    PushEffect {
+        shift_m: shift,
+        height_moment_change_m4: q_new - group.height_moment_m4,
+    }
 }
 
 /// Chooses `b` for the thesis model: the height that moves the centroid by `target_shift_m`,
@@ -140,7 +157,13 @@ pub fn effect(group: &GroupMoments, sm: &SurfaceMoments, s: &Surface, b: f64) ->
 /// than `pile_slope` × V × shift — the slope its repose lets it stand at against the wall
 /// (`tan(β − θ)` for a tilt `β` past the angle of repose `θ`, else ~0). Returns `(b, λ)` with
 /// `λ` ∈ [0, 1] the fraction of the wanted motion the wall allowed.
-pub fn plan(group: &GroupMoments, sm: &SurfaceMoments, s: &Surface, target_shift_m: f64, pile_slope: f64) -> (f64, f64) {
+pub fn plan(
+    group: &GroupMoments,
+    sm: &SurfaceMoments,
+    s: &Surface,
+    target_shift_m: f64,
+    pile_slope: f64,
+) -> (f64, f64) {
     if target_shift_m <= 0.0 || sm.volume_m2 <= 0.0 || group.volume_m3 <= 0.0 {
         return (0.0, 0.0);
     }
@@ -148,7 +171,11 @@ pub fn plan(group: &GroupMoments, sm: &SurfaceMoments, s: &Surface, target_shift
     // shift(b) = b·ahead/(V + b·vol): solve for the wanted shift.
     let ahead = unit.shift_m * (group.volume_m3 + sm.volume_m2);
     let denom = ahead - target_shift_m * sm.volume_m2;
-    let wanted = if denom > 0.0 { target_shift_m * group.volume_m3 / denom } else { f64::INFINITY };
+    let wanted = if denom > 0.0 {
+        target_shift_m * group.volume_m3 / denom
+    } else {
+        f64::INFINITY
+    };
     // Never add more than the group itself in one step.
     let cap = group.volume_m3 / sm.volume_m2;
     let b_full = wanted.min(cap);
@@ -162,11 +189,19 @@ pub fn plan(group: &GroupMoments, sm: &SurfaceMoments, s: &Surface, target_shift
         let (mut lo, mut hi) = (0.0, b_full);
         for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
-            if allowed(mid) { lo = mid } else { hi = mid }
+            if allowed(mid) {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         lo
     };
-    let lambda = if wanted.is_finite() && wanted > 0.0 { (b / wanted).min(1.0) } else { 0.0 };
+    let lambda = if wanted.is_finite() && wanted > 0.0 {
+        (b / wanted).min(1.0)
+    } else {
+        0.0
+    };
     (b, lambda)
 }
 
@@ -183,7 +218,9 @@ mod tests {
     #[test]
     fn centroid_of_rice_on_one_side_lies_on_that_side() {
         let l = pan();
-        let h: Vec<f64> = (0..l.len()).map(|i| if l.x[i] > 0.05 { 0.01 } else { 0.0 }).collect();
+        let h: Vec<f64> = (0..l.len())
+            .map(|i| if l.x[i] > 0.05 { 0.01 } else { 0.0 })
+            .collect();
         let g = moments(&l, &h);
         // 2.2 by hand: mean x of the points with x > 0.05
         let pts: Vec<usize> = (0..l.len()).filter(|&i| l.x[i] > 0.05).collect();
@@ -195,7 +232,15 @@ mod tests {
 
     #[test]
     fn half_ellipse_has_height_b_at_its_axis_and_vanishes_at_a() {
-        let s = Surface { direction: [1.0, 0.0], position_m: [0.0, 0.0], semi_major_m: 0.05, height_m: 0.0, half_length_m: 1.0, plate_fraction: 0.0, plate_reach_m: 0.0 };
+        let s = Surface {
+            direction: [1.0, 0.0],
+            position_m: [0.0, 0.0],
+            semi_major_m: 0.05,
+            height_m: 0.0,
+            half_length_m: 1.0,
+            plate_fraction: 0.0,
+            plate_reach_m: 0.0,
+        };
         assert_eq!(s.unit_height(0.0, 0.0), 1.0);
         assert!((s.unit_height(0.03, 0.2) - 0.8).abs() < 1e-12); // √(1 − 0.6²), anywhere across
         assert_eq!(s.unit_height(0.051, 0.0), 0.0);
@@ -205,9 +250,25 @@ mod tests {
     #[test]
     fn planned_push_moves_the_centroid_by_the_wanted_shift_on_an_open_floor() {
         let l = pan();
-        let h: Vec<f64> = (0..l.len()).map(|i| if libm::hypot(l.x[i], l.z[i]) < 0.08 { 0.02 } else { 0.0 }).collect();
+        let h: Vec<f64> = (0..l.len())
+            .map(|i| {
+                if libm::hypot(l.x[i], l.z[i]) < 0.08 {
+                    0.02
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let g = moments(&l, &h);
-        let s = Surface { direction: [1.0, 0.0], position_m: [g.centroid_m[0] + 0.05, 0.0], semi_major_m: 0.05, height_m: 0.0, half_length_m: 0.2, plate_fraction: 0.0, plate_reach_m: 0.0 };
+        let s = Surface {
+            direction: [1.0, 0.0],
+            position_m: [g.centroid_m[0] + 0.05, 0.0],
+            semi_major_m: 0.05,
+            height_m: 0.0,
+            half_length_m: 0.2,
+            plate_fraction: 0.0,
+            plate_reach_m: 0.0,
+        };
         let sm = surface_moments(&l, &h, &s);
         let (b, lambda) = plan(&g, &sm, &s, 0.002, 0.0);
         assert_eq!(lambda, 1.0);
@@ -215,7 +276,9 @@ mod tests {
         assert!((e.shift_m - 0.002).abs() < 1e-12);
         // and applying it for real moves the centroid by the same amount
         let r = g.volume_m3 / (g.volume_m3 + b * sm.volume_m2);
-        let moved: Vec<f64> = (0..l.len()).map(|i| r * (h[i] + b * s.unit_height(l.x[i], l.z[i]))).collect();
+        let moved: Vec<f64> = (0..l.len())
+            .map(|i| r * (h[i] + b * s.unit_height(l.x[i], l.z[i])))
+            .collect();
         let g2 = moments(&l, &moved);
         assert!((g2.centroid_m[0] - g.centroid_m[0] - 0.002).abs() < 1e-9);
         assert!((g2.volume_m3 / g.volume_m3 - 1.0).abs() < 1e-12);
@@ -224,9 +287,19 @@ mod tests {
     #[test]
     fn push_into_rice_piled_against_a_wall_is_refused() {
         let l = pan();
-        let h: Vec<f64> = (0..l.len()).map(|i| if l.x[i] > 0.10 { 0.04 } else { 0.0 }).collect();
+        let h: Vec<f64> = (0..l.len())
+            .map(|i| if l.x[i] > 0.10 { 0.04 } else { 0.0 })
+            .collect();
         let g = moments(&l, &h);
-        let s = Surface { direction: [1.0, 0.0], position_m: [g.centroid_m[0] + 0.05, 0.0], semi_major_m: 0.05, height_m: 0.0, half_length_m: 0.2, plate_fraction: 0.0, plate_reach_m: 0.0 };
+        let s = Surface {
+            direction: [1.0, 0.0],
+            position_m: [g.centroid_m[0] + 0.05, 0.0],
+            semi_major_m: 0.05,
+            height_m: 0.0,
+            half_length_m: 0.2,
+            plate_fraction: 0.0,
+            plate_reach_m: 0.0,
+        };
         let sm = surface_moments(&l, &h, &s);
         let (b, lambda) = plan(&g, &sm, &s, 0.002, 0.0);
         assert!(lambda < 0.05 && b >= 0.0, "λ = {lambda}");

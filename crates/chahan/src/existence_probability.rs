@@ -49,7 +49,11 @@ pub fn draw(heap: &mut Heap, settings: &DrawSettings) {
         } else if decided != UNDECIDED && change <= settings.stillness_m {
             decided == 1 // 3.3.3: keep the decision while still
         } else {
-            let p = if f > h_m { (change / h_m).min(1.0) } else { f / h_m }; // 3.1, 3.2
+            let p = if f > h_m {
+                (change / h_m).min(1.0)
+            } else {
+                f / h_m
+            }; // 3.1, 3.2
             rng::uniform(settings.seed, settings.stream, i as u64) < p
         };
         heap.drawn[i] = if f <= 0.0 { UNDECIDED } else { drawn as u8 };
@@ -62,7 +66,12 @@ pub fn draw(heap: &mut Heap, settings: &DrawSettings) {
         };
         heap.mesh_height_m[i] = mesh as f32;
         if let Some(y) = particle_y {
-            heap.ep_particles.extend_from_slice(&[heap.lattice.x[i] as f32, y as f32, heap.lattice.z[i] as f32, h_m as f32]);
+            heap.ep_particles.extend_from_slice(&[
+                heap.lattice.x[i] as f32,
+                y as f32,
+                heap.lattice.z[i] as f32,
+                h_m as f32,
+            ]);
         }
     }
 }
@@ -88,7 +97,12 @@ mod tests {
     }
 
     fn settings(stream: u64) -> DrawSettings {
-        DrawSettings { seed: 42, stream, dt_s: REFERENCE_FRAME_S, stillness_m: 0.0 }
+        DrawSettings {
+            seed: 42,
+            stream,
+            dt_s: REFERENCE_FRAME_S,
+            stillness_m: 0.0,
+        }
     }
 
     #[test]
@@ -96,7 +110,9 @@ mod tests {
         let mut h = heap();
         let hm = h.lattice.spacing_m;
         h.height_m.iter_mut().for_each(|f| *f = 3.0 * hm);
-        h.previous_height_m.iter_mut().for_each(|f| *f = 3.0 * hm - 0.25 * hm);
+        h.previous_height_m
+            .iter_mut()
+            .for_each(|f| *f = 3.0 * hm - 0.25 * hm);
         let mut drawn = 0usize;
         let trials = 400;
         for t in 0..trials {
@@ -131,7 +147,10 @@ mod tests {
         }
         let mean = drawn_height / (trials as f64 * h.lattice.len() as f64);
         assert!((mean / f - 1.0).abs() < 0.02, "E = {mean}, f = {f}");
-        assert!(h.mesh_height_m.iter().all(|&m| m == 0.0), "zone 2 draws no mesh");
+        assert!(
+            h.mesh_height_m.iter().all(|&m| m == 0.0),
+            "zone 2 draws no mesh"
+        );
     }
 
     #[test]
@@ -140,7 +159,10 @@ mod tests {
         let hm = h.lattice.spacing_m;
         h.height_m.iter_mut().for_each(|x| *x = 0.5 * hm);
         h.previous_height_m.clone_from(&h.height_m);
-        let s = DrawSettings { stillness_m: 0.02 * hm, ..settings(1) };
+        let s = DrawSettings {
+            stillness_m: 0.02 * hm,
+            ..settings(1)
+        };
         draw(&mut h, &s);
         let first = h.ep_particles.clone();
         for t in 2..50 {

@@ -17,7 +17,12 @@ use crate::spill_boundary::{height_a, height_b, BoundaryA};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {
     /// Running from where it spilled to the rim along the spill boundary, in the pan frame.
-    RimRun { from: Vec3, to: Vec3, progress: f64, duration_s: f64 },
+    RimRun {
+        from: Vec3,
+        to: Vec3,
+        progress: f64,
+        duration_s: f64,
+    },
     /// Ballistic, world frame.
     Flight,
 }
@@ -72,7 +77,18 @@ impl FreeFall {
     /// Turns each point's carry into particles of one particle volume `A·H_m` or a small clump
     /// (3.12: the fraction of a particle stays in the carry for the next step).
     #[allow(clippy::too_many_arguments)]
-    pub fn emit(&mut self, pan: &mut Heap, motion: &PanMotion, a: &BoundaryA, repose_angle_rad: f64, run_speed_m_s: f64, capacity: usize, max_clump: u32, seed: u64, stream: u64) {
+    pub fn emit(
+        &mut self,
+        pan: &mut Heap,
+        motion: &PanMotion,
+        a: &BoundaryA,
+        repose_angle_rad: f64,
+        run_speed_m_s: f64,
+        capacity: usize,
+        max_clump: u32,
+        seed: u64,
+        stream: u64,
+    ) {
         let h_m = pan.lattice.spacing_m;
         let unit = pan.lattice.cell_area_m2 * h_m;
         let tan_theta = libm::tan(repose_angle_rad);
@@ -82,9 +98,15 @@ impl FreeFall {
             while pan.spill_carry_m3[i] >= unit {
                 let whole = (pan.spill_carry_m3[i] / unit) as u32;
                 let full = self.particles.len() >= capacity;
-                let wanted = 1 + (rng::uniform(seed, stream, (i as u64) << 8 | draw) * max_clump as f64) as u32;
+                let wanted = 1
+                    + (rng::uniform(seed, stream, (i as u64) << 8 | draw) * max_clump as f64)
+                        as u32;
                 // A full pool takes the whole carry as one clump instead of refusing it.
-                let k = if full { whole } else { wanted.min(whole).max(1) };
+                let k = if full {
+                    whole
+                } else {
+                    wanted.min(whole).max(1)
+                };
                 if full && self.particles.len() >= capacity * 2 {
                     break; // hard bound: the carry waits (it is counted as in the air)
                 }
@@ -92,20 +114,34 @@ impl FreeFall {
                 let volume = k as f64 * unit;
                 pan.spill_carry_m3[i] -= volume;
                 let (x, z) = (pan.lattice.x[i], pan.lattice.z[i]);
-                let over_a = height_a(&pan.container, a, x, z) < height_b(pan.lattice.edge_distance_m[i], tan_theta, k_s);
-                let edge = if over_a { a.lowest_edge } else { pan.container.nearest_edge(x, z) };
+                let over_a = height_a(&pan.container, a, x, z)
+                    < height_b(pan.lattice.edge_distance_m[i], tan_theta, k_s);
+                let edge = if over_a {
+                    a.lowest_edge
+                } else {
+                    pan.container.nearest_edge(x, z)
+                };
                 let e = pan.container.edges()[edge];
                 let rim = e.closest_point(x, z);
                 let diameter = h_m * libm::cbrt(k as f64);
                 let from = Vec3::new(x, pan.height_m[i] + 0.5 * diameter, z);
-                let to = Vec3::new(rim[0] + e.normal[0] * diameter, k_s + 0.5 * diameter, rim[1] + e.normal[1] * diameter);
+                let to = Vec3::new(
+                    rim[0] + e.normal[0] * diameter,
+                    k_s + 0.5 * diameter,
+                    rim[1] + e.normal[1] * diameter,
+                );
                 let duration = ((to - from).length() / run_speed_m_s).max(1e-3);
                 self.particles.push(Particle {
                     position_m: motion.pose.to_world(from),
                     velocity_m_s: motion.velocity_of(from),
                     volume_m3: volume,
                     diameter_m: diameter,
-                    phase: Phase::RimRun { from, to, progress: 0.0, duration_s: duration },
+                    phase: Phase::RimRun {
+                        from,
+                        to,
+                        progress: 0.0,
+                        duration_s: duration,
+                    },
                     previous_local_m: from,
                     inside_pan: true,
                 });
@@ -114,7 +150,13 @@ impl FreeFall {
     }
 
     /// Moves every particle by `dt_s` and lands those that reach a body.
-    pub fn advance(&mut self, dt_s: f64, gravity_m_s2: f64, motion: &PanMotion, bodies: Bodies<'_>) -> Landed {
+    pub fn advance(
+        &mut self,
+        dt_s: f64,
+        gravity_m_s2: f64,
+        motion: &PanMotion,
+        bodies: Bodies<'_>,
+    ) -> Landed {
         let mut landed = Landed::default();
         let g = Vec3::new(0.0, -gravity_m_s2, 0.0);
         let pose = motion.pose;
@@ -125,7 +167,12 @@ impl FreeFall {
             let p = &mut self.particles[i];
             let r = 0.5 * p.diameter_m;
             match p.phase {
-                Phase::RimRun { from, to, progress, duration_s } => {
+                Phase::RimRun {
+                    from,
+                    to,
+                    progress,
+                    duration_s,
+                } => {
                     let progress = progress + dt_s / duration_s;
                     if progress >= 1.0 {
                         let run = (to - from) * (1.0 / duration_s);
@@ -138,7 +185,12 @@ impl FreeFall {
                         let local = from + (to - from) * progress;
                         p.position_m = pose.to_world(local);
                         p.velocity_m_s = motion.velocity_of(local);
-                        p.phase = Phase::RimRun { from, to, progress, duration_s };
+                        p.phase = Phase::RimRun {
+                            from,
+                            to,
+                            progress,
+                            duration_s,
+                        };
                         p.previous_local_m = local;
                     }
                     i += 1;
@@ -202,7 +254,10 @@ impl FreeFall {
             let on_counter = bodies.counter_pose.to_local(p.position_m);
             if on_counter.y <= r || !on_counter.is_finite() {
                 let v = p.volume_m3;
-                let c = bodies.counter.container.clamp_inside(on_counter.x, on_counter.z, 0.0);
+                let c = bodies
+                    .counter
+                    .container
+                    .clamp_inside(on_counter.x, on_counter.z, 0.0);
                 bodies.counter.deposit(c[0], c[1], v);
                 landed.counter_m3 += v;
                 self.particles.swap_remove(i);
@@ -212,7 +267,12 @@ impl FreeFall {
         }
         self.render.clear();
         for p in &self.particles {
-            self.render.extend_from_slice(&[p.position_m.x as f32, p.position_m.y as f32, p.position_m.z as f32, p.diameter_m as f32]);
+            self.render.extend_from_slice(&[
+                p.position_m.x as f32,
+                p.position_m.y as f32,
+                p.position_m.z as f32,
+                p.diameter_m as f32,
+            ]);
         }
         landed
     }

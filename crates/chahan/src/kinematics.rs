@@ -36,7 +36,10 @@ impl PanMotion {
     }
     /// Velocity of the pan-local point `r`, world frame, m/s (rotation included).
     pub fn velocity_of(&self, r: Vec3) -> Vec3 {
-        let w_world = self.pose.orientation.rotate(self.angular_velocity_pan_rad_s);
+        let w_world = self
+            .pose
+            .orientation
+            .rotate(self.angular_velocity_pan_rad_s);
         self.velocity_world_m_s + w_world.cross(self.pose.orientation.rotate(r))
     }
 }
@@ -52,8 +55,15 @@ impl Kinematics {
     /// Starts at rest at `pose`.
     pub fn at_rest(pose: PanPose, gravity_m_s2: f64) -> Kinematics {
         let g = Vec3::new(0.0, -gravity_m_s2, 0.0);
-        let motion = PanMotion { pose, origin_force_pan_m_s2: pose.orientation.inverse_rotate(g), ..Default::default() };
-        Kinematics { motion, gravity_m_s2 }
+        let motion = PanMotion {
+            pose,
+            origin_force_pan_m_s2: pose.orientation.inverse_rotate(g),
+            ..Default::default()
+        };
+        Kinematics {
+            motion,
+            gravity_m_s2,
+        }
     }
 
     pub fn motion(&self) -> &PanMotion {
@@ -64,19 +74,37 @@ impl Kinematics {
     pub fn update(&mut self, dt_s: f64, pose: PanPose, filter_s: f64) -> &PanMotion {
         let prev = self.motion;
         let q = if prev.pose.orientation.dot(pose.orientation) < 0.0 {
-            Quat { x: -pose.orientation.x, y: -pose.orientation.y, z: -pose.orientation.z, w: -pose.orientation.w }
+            Quat {
+                x: -pose.orientation.x,
+                y: -pose.orientation.y,
+                z: -pose.orientation.z,
+                w: -pose.orientation.w,
+            }
         } else {
             pose.orientation
         };
-        let pose = PanPose { position_m: pose.position_m, orientation: q };
-        let k = if filter_s > 0.0 { 1.0 - libm::exp(-dt_s / filter_s) } else { 1.0 };
+        let pose = PanPose {
+            position_m: pose.position_m,
+            orientation: q,
+        };
+        let k = if filter_s > 0.0 {
+            1.0 - libm::exp(-dt_s / filter_s)
+        } else {
+            1.0
+        };
         let blend = |old: Vec3, new: Vec3| old + (new - old) * k;
 
         let v_raw = (pose.position_m - prev.pose.position_m) * (1.0 / dt_s);
         let velocity = blend(prev.velocity_world_m_s, v_raw);
         let a_raw = (velocity - prev.velocity_world_m_s) * (1.0 / dt_s);
         // Body-frame angular velocity: q_prev⁻¹ q = exp(ω dt / 2).
-        let w_raw = prev.pose.orientation.conjugate().mul(q).to_rotation_vector() * (1.0 / dt_s);
+        let w_raw = prev
+            .pose
+            .orientation
+            .conjugate()
+            .mul(q)
+            .to_rotation_vector()
+            * (1.0 / dt_s);
         let omega = blend(prev.angular_velocity_pan_rad_s, w_raw);
         let alpha_raw = (omega - prev.angular_velocity_pan_rad_s) * (1.0 / dt_s);
         let acceleration = blend(prev.acceleration_world_m_s2, a_raw);
@@ -124,7 +152,11 @@ mod tests {
             while t < 0.5 {
                 t += dt;
                 let x = 0.5 * 2.0 * t * t; // 2 m/s² along +x
-                k.update(dt, PanPose::new(Vec3::new(x, 0.0, 0.0), Quat::IDENTITY), 0.02);
+                k.update(
+                    dt,
+                    PanPose::new(Vec3::new(x, 0.0, 0.0), Quat::IDENTITY),
+                    0.02,
+                );
             }
             let f = k.motion().force_at(Vec3::ZERO);
             assert!((f.x + 2.0).abs() < 0.05, "{hz} Hz: {f:?}");

@@ -23,17 +23,25 @@ pub enum LatticeSpec {
 impl LatticeSpec {
     /// Parses `ring:N` or `square:SPACING_M`.
     pub fn parse(s: &str) -> Result<LatticeSpec, String> {
-        let (kind, value) = s.split_once(':').ok_or_else(|| format!("lattice `{s}`: expected ring:N or square:SPACING_M"))?;
+        let (kind, value) = s
+            .split_once(':')
+            .ok_or_else(|| format!("lattice `{s}`: expected ring:N or square:SPACING_M"))?;
         match kind {
             "ring" => {
-                let rings: u32 = value.parse().map_err(|_| format!("lattice `{s}`: ring count `{value}` is not a whole number"))?;
+                let rings: u32 = value.parse().map_err(|_| {
+                    format!("lattice `{s}`: ring count `{value}` is not a whole number")
+                })?;
                 Ok(LatticeSpec::Ring { rings })
             }
             "square" => {
-                let spacing_m: f64 = value.parse().map_err(|_| format!("lattice `{s}`: spacing `{value}` is not a number"))?;
+                let spacing_m: f64 = value
+                    .parse()
+                    .map_err(|_| format!("lattice `{s}`: spacing `{value}` is not a number"))?;
                 Ok(LatticeSpec::Square { spacing_m })
             }
-            _ => Err(format!("lattice `{s}`: unknown kind `{kind}` (ring or square)")),
+            _ => Err(format!(
+                "lattice `{s}`: unknown kind `{kind}` (ring or square)"
+            )),
         }
     }
     /// Number of points of a ring lattice with `rings` rings: 1 + 3n(n+1).
@@ -54,10 +62,20 @@ pub enum LatticeError {
 impl fmt::Display for LatticeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            LatticeError::TooFewRings(n) => write!(f, "a ring lattice needs 2 to 2000 rings, got {n}"),
-            LatticeError::TooManyPoints(n) => write!(f, "a lattice of {n} points is more than the 20 000 000 supported"),
-            LatticeError::BadSpacing(s) => write!(f, "square lattice spacing {s} m must be finite and > 0"),
-            LatticeError::Empty => write!(f, "the lattice has fewer than 7 points inside the floor; use a finer spacing"),
+            LatticeError::TooFewRings(n) => {
+                write!(f, "a ring lattice needs 2 to 2000 rings, got {n}")
+            }
+            LatticeError::TooManyPoints(n) => write!(
+                f,
+                "a lattice of {n} points is more than the 20 000 000 supported"
+            ),
+            LatticeError::BadSpacing(s) => {
+                write!(f, "square lattice spacing {s} m must be finite and > 0")
+            }
+            LatticeError::Empty => write!(
+                f,
+                "the lattice has fewer than 7 points inside the floor; use a finer spacing"
+            ),
         }
     }
 }
@@ -100,10 +118,18 @@ impl Lattice {
         Ok(Lattice::from_points(container, x, z, spacing, triangles))
     }
 
-    fn from_points(container: &Container, x: Vec<f64>, z: Vec<f64>, spacing_m: f64, triangles: Vec<[u32; 3]>) -> Lattice {
+    fn from_points(
+        container: &Container,
+        x: Vec<f64>,
+        z: Vec<f64>,
+        spacing_m: f64,
+        triangles: Vec<[u32; 3]>,
+    ) -> Lattice {
         let n = x.len();
         let cell_area_m2 = container.area_m2() / n as f64;
-        let edge_distance_m: Vec<f64> = (0..n).map(|i| container.inside_distance(x[i], z[i])).collect();
+        let edge_distance_m: Vec<f64> = (0..n)
+            .map(|i| container.inside_distance(x[i], z[i]))
+            .collect();
         let mut wall_points = Vec::new();
         let mut wall_normal = Vec::new();
         for i in 0..n {
@@ -175,7 +201,10 @@ const MAX_POINTS: usize = 20_000_000;
 
 /// Ring k at radius k·h, 6k points; the outer boundary (n + ½)h is the inscribed circle, so
 /// each point stands for the same area π(n + ½)²h² / N ≈ πh²/3.
-fn ring_points(container: &Container, rings: u32) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>), LatticeError> {
+fn ring_points(
+    container: &Container,
+    rings: u32,
+) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>), LatticeError> {
     if !(2..=2000).contains(&rings) {
         return Err(LatticeError::TooFewRings(rings));
     }
@@ -231,7 +260,10 @@ fn ring_points(container: &Container, rings: u32) -> Result<(Vec<f64>, Vec<f64>,
 }
 
 /// A square grid aligned on the origin, keeping points at least a quarter spacing inside.
-fn square_points(container: &Container, spacing: f64) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>), LatticeError> {
+fn square_points(
+    container: &Container,
+    spacing: f64,
+) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>), LatticeError> {
     if !spacing.is_finite() || spacing <= 0.0 {
         return Err(LatticeError::BadSpacing(spacing));
     }
@@ -240,8 +272,14 @@ fn square_points(container: &Container, spacing: f64) -> Result<(Vec<f64>, Vec<f
         lo = [lo[0].min(v[0]), lo[1].min(v[1])];
         hi = [hi[0].max(v[0]), hi[1].max(v[1])];
     }
-    let (i0, i1) = ((lo[0] / spacing).floor() as i64, (hi[0] / spacing).ceil() as i64);
-    let (j0, j1) = ((lo[1] / spacing).floor() as i64, (hi[1] / spacing).ceil() as i64);
+    let (i0, i1) = (
+        (lo[0] / spacing).floor() as i64,
+        (hi[0] / spacing).ceil() as i64,
+    );
+    let (j0, j1) = (
+        (lo[1] / spacing).floor() as i64,
+        (hi[1] / spacing).ceil() as i64,
+    );
     let estimate = ((i1 - i0 + 1) as f64) * ((j1 - j0 + 1) as f64);
     if estimate > 2.0 * MAX_POINTS as f64 {
         return Err(LatticeError::TooManyPoints(estimate as usize));
@@ -251,7 +289,10 @@ fn square_points(container: &Container, spacing: f64) -> Result<(Vec<f64>, Vec<f
     let (mut x, mut z) = (Vec::new(), Vec::new());
     for j in 0..h {
         for i in 0..w {
-            let (px, pz) = ((i as i64 + i0) as f64 * spacing, (j as i64 + j0) as f64 * spacing);
+            let (px, pz) = (
+                (i as i64 + i0) as f64 * spacing,
+                (j as i64 + j0) as f64 * spacing,
+            );
             if container.inside_distance(px, pz) >= 0.25 * spacing {
                 index[j * w + i] = x.len() as u32;
                 x.push(px);
@@ -268,7 +309,12 @@ fn square_points(container: &Container, spacing: f64) -> Result<(Vec<f64>, Vec<f
     let mut tris = Vec::new();
     for j in 0..h - 1 {
         for i in 0..w - 1 {
-            let c = [index[j * w + i], index[j * w + i + 1], index[(j + 1) * w + i + 1], index[(j + 1) * w + i]];
+            let c = [
+                index[j * w + i],
+                index[j * w + i + 1],
+                index[(j + 1) * w + i + 1],
+                index[(j + 1) * w + i],
+            ];
             let present: Vec<u32> = c.iter().copied().filter(|&v| v != u32::MAX).collect();
             match present.len() {
                 4 => {
@@ -291,7 +337,11 @@ fn orient_ccw(tris: Vec<[u32; 3]>, x: &[f64], z: &[f64]) -> Vec<[u32; 3]> {
             let (a_, b_, c_) = (a as usize, b as usize, c as usize);
             let cross = (x[b_] - x[a_]) * (z[c_] - z[a_]) - (z[b_] - z[a_]) * (x[c_] - x[a_]);
             // normal_y of (b−a)×(c−a) is dz_b·dx_c − dx_b·dz_c = −cross
-            if cross > 0.0 { [a, c, b] } else { [a, b, c] }
+            if cross > 0.0 {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
         })
         .collect()
 }
@@ -314,7 +364,10 @@ impl PointGrid {
             lo = [lo[0].min(x[i]), lo[1].min(z[i])];
             hi = [hi[0].max(x[i]), hi[1].max(z[i])];
         }
-        let dims = [((hi[0] - lo[0]) / cell) as usize + 1, ((hi[1] - lo[1]) / cell) as usize + 1];
+        let dims = [
+            ((hi[0] - lo[0]) / cell) as usize + 1,
+            ((hi[1] - lo[1]) / cell) as usize + 1,
+        ];
         let key = |i: usize| -> usize {
             let cx = ((x[i] - lo[0]) / cell) as usize;
             let cz = ((z[i] - lo[1]) / cell) as usize;
@@ -334,11 +387,20 @@ impl PointGrid {
             items[fill[k] as usize] = i as u32;
             fill[k] += 1;
         }
-        PointGrid { origin: lo, cell, dims, start: counts, items }
+        PointGrid {
+            origin: lo,
+            cell,
+            dims,
+            start: counts,
+            items,
+        }
     }
 
     fn cell_of(&self, x: f64, z: f64) -> (i64, i64) {
-        (((x - self.origin[0]) / self.cell).floor() as i64, ((z - self.origin[1]) / self.cell).floor() as i64)
+        (
+            ((x - self.origin[0]) / self.cell).floor() as i64,
+            ((z - self.origin[1]) / self.cell).floor() as i64,
+        )
     }
 
     fn for_each_in_cell(&self, cx: i64, cz: i64, mut f: impl FnMut(u32)) {
@@ -427,7 +489,10 @@ mod tests {
             let (x, z) = (l.x[i as usize], l.z[i as usize]);
             let r = libm::hypot(x, z);
             let n = l.wall_normal[k];
-            assert!((n[0] * x / r + n[1] * z / r) > 0.99, "wall normal points outward");
+            assert!(
+                (n[0] * x / r + n[1] * z / r) > 0.99,
+                "wall normal points outward"
+            );
         }
     }
 
@@ -436,7 +501,11 @@ mod tests {
         let tri = Container::new(&[[-0.1, -0.1], [0.15, -0.1], [0.0, 0.12]], 0.05).unwrap();
         let l = Lattice::new(&tri, LatticeSpec::Square { spacing_m: 0.01 }).unwrap();
         assert!(l.len() > 200);
-        assert!(l.x.iter().zip(&l.z).all(|(&x, &z)| tri.inside_distance(x, z) >= 0.0025 - 1e-12));
+        assert!(l
+            .x
+            .iter()
+            .zip(&l.z)
+            .all(|(&x, &z)| tri.inside_distance(x, z) >= 0.0025 - 1e-12));
         assert!(!l.wall_points.is_empty());
         assert!(!l.triangles.is_empty());
     }
@@ -473,21 +542,43 @@ mod tests {
 
     #[test]
     fn nearest_point_is_found() {
-        let l = Lattice::new(&Container::square_tray(), LatticeSpec::Square { spacing_m: 0.01 }).unwrap();
+        let l = Lattice::new(
+            &Container::square_tray(),
+            LatticeSpec::Square { spacing_m: 0.01 },
+        )
+        .unwrap();
         for &(x, z) in &[(0.0, 0.0), (0.0449, -0.0312), (0.2, 0.2), (-0.149, 0.149)] {
             let i = l.nearest(x, z);
             let d = libm::hypot(l.x[i] - x, l.z[i] - z);
-            let brute = (0..l.len()).map(|j| libm::hypot(l.x[j] - x, l.z[j] - z)).fold(f64::INFINITY, f64::min);
+            let brute = (0..l.len())
+                .map(|j| libm::hypot(l.x[j] - x, l.z[j] - z))
+                .fold(f64::INFINITY, f64::min);
             assert!((d - brute).abs() < 1e-12);
         }
     }
 
     #[test]
     fn lattice_spec_parses_and_names_bad_input() {
-        assert_eq!(LatticeSpec::parse("ring:10"), Ok(LatticeSpec::Ring { rings: 10 }));
-        assert_eq!(LatticeSpec::parse("square:0.01"), Ok(LatticeSpec::Square { spacing_m: 0.01 }));
-        assert!(LatticeSpec::parse("hex:3").unwrap_err().contains("unknown kind"));
-        assert!(LatticeSpec::parse("ring:x").unwrap_err().contains("not a whole number"));
-        assert!(Lattice::new(&Container::round_pan(), LatticeSpec::Square { spacing_m: f64::NAN }).is_err());
+        assert_eq!(
+            LatticeSpec::parse("ring:10"),
+            Ok(LatticeSpec::Ring { rings: 10 })
+        );
+        assert_eq!(
+            LatticeSpec::parse("square:0.01"),
+            Ok(LatticeSpec::Square { spacing_m: 0.01 })
+        );
+        assert!(LatticeSpec::parse("hex:3")
+            .unwrap_err()
+            .contains("unknown kind"));
+        assert!(LatticeSpec::parse("ring:x")
+            .unwrap_err()
+            .contains("not a whole number"));
+        assert!(Lattice::new(
+            &Container::round_pan(),
+            LatticeSpec::Square {
+                spacing_m: f64::NAN
+            }
+        )
+        .is_err());
     }
 }

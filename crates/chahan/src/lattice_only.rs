@@ -40,7 +40,9 @@ mod tests {
     fn thin_layers_are_gathered_and_volume_is_kept() {
         let l = Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap();
         let hm = l.spacing_m;
-        let mut h: Vec<f64> = (0..l.len()).map(|i| if l.x[i] > 0.1 { 2.0 * hm } else { 0.3 * hm }).collect();
+        let mut h: Vec<f64> = (0..l.len())
+            .map(|i| if l.x[i] > 0.1 { 2.0 * hm } else { 0.3 * hm })
+            .collect();
         let v0: f64 = h.iter().sum();
         for _ in 0..50 {
             gather_thin_layers(&l, &mut h);

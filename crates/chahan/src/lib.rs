@@ -50,6 +50,7 @@ pub mod math;
 pub mod params;
 pub mod pose;
 pub mod recording;
+pub mod replay;
 pub mod repose_collapse;
 pub mod rng;
 pub mod simulation;

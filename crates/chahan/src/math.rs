@@ -85,10 +85,20 @@ impl Default for Quat {
 }
 
 impl Quat {
-    pub const IDENTITY: Quat = Quat { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
+    pub const IDENTITY: Quat = Quat {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+        w: 1.0,
+    };
 
     pub fn from_array(a: [f64; 4]) -> Self {
-        Quat { x: a[0], y: a[1], z: a[2], w: a[3] }
+        Quat {
+            x: a[0],
+            y: a[1],
+            z: a[2],
+            w: a[3],
+        }
     }
     pub fn to_array(self) -> [f64; 4] {
         [self.x, self.y, self.z, self.w]
@@ -96,17 +106,32 @@ impl Quat {
     /// Rotation of `angle_rad` about the unit vector `axis` (right-handed).
     pub fn from_axis_angle(axis: Vec3, angle_rad: f64) -> Self {
         let (s, c) = (libm::sin(angle_rad * 0.5), libm::cos(angle_rad * 0.5));
-        Quat { x: axis.x * s, y: axis.y * s, z: axis.z * s, w: c }
+        Quat {
+            x: axis.x * s,
+            y: axis.y * s,
+            z: axis.z * s,
+            w: c,
+        }
     }
     pub fn norm(self) -> f64 {
         libm::sqrt(self.x * self.x + self.y * self.y + self.z * self.z + self.w * self.w)
     }
     pub fn normalized(self) -> Self {
         let n = self.norm();
-        Quat { x: self.x / n, y: self.y / n, z: self.z / n, w: self.w / n }
+        Quat {
+            x: self.x / n,
+            y: self.y / n,
+            z: self.z / n,
+            w: self.w / n,
+        }
     }
     pub fn conjugate(self) -> Self {
-        Quat { x: -self.x, y: -self.y, z: -self.z, w: self.w }
+        Quat {
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+            w: self.w,
+        }
     }
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite() && self.w.is_finite()
@@ -135,7 +160,16 @@ impl Quat {
     }
     /// Normalised linear interpolation along the shorter arc; `t` in [0, 1].
     pub fn nlerp(self, o: Quat, t: f64) -> Quat {
-        let o = if self.dot(o) < 0.0 { Quat { x: -o.x, y: -o.y, z: -o.z, w: -o.w } } else { o };
+        let o = if self.dot(o) < 0.0 {
+            Quat {
+                x: -o.x,
+                y: -o.y,
+                z: -o.z,
+                w: -o.w,
+            }
+        } else {
+            o
+        };
         Quat {
             x: self.x + (o.x - self.x) * t,
             y: self.y + (o.y - self.y) * t,
@@ -146,7 +180,16 @@ impl Quat {
     }
     /// The rotation vector (axis × angle, rad) of this unit quaternion, angle in [0, π].
     pub fn to_rotation_vector(self) -> Vec3 {
-        let q = if self.w < 0.0 { Quat { x: -self.x, y: -self.y, z: -self.z, w: -self.w } } else { self };
+        let q = if self.w < 0.0 {
+            Quat {
+                x: -self.x,
+                y: -self.y,
+                z: -self.z,
+                w: -self.w,
+            }
+        } else {
+            self
+        };
         let s = libm::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
         if s < 1e-12 {
             return Vec3::new(q.x, q.y, q.z) * 2.0;

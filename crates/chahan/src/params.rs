@@ -120,7 +120,12 @@ impl Params {
             Ok(())
         }
         check("gravity_m_s2", self.gravity_m_s2, 0.0, 100.0)?;
-        check("repose_angle_rad", self.repose_angle_rad, 1f64.to_radians(), 80f64.to_radians())?;
+        check(
+            "repose_angle_rad",
+            self.repose_angle_rad,
+            1f64.to_radians(),
+            80f64.to_radians(),
+        )?;
         check("mu_static", self.mu_static, 0.0, 5.0)?;
         check("mu_kinetic", self.mu_kinetic, 0.0, self.mu_static.max(0.0))?;
         check("reach_m", self.reach_m, 1e-4, 10.0)?;
@@ -131,8 +136,18 @@ impl Params {
         check("cylinder_length_m", self.cylinder_length_m, 1e-4, 100.0)?;
         check("plate_fraction", self.plate_fraction, 0.0, 1.0)?;
         check("stillness_fraction", self.stillness_fraction, 0.0, 1.0)?;
-        check("collapse_tolerance_fraction", self.collapse_tolerance_fraction, 1e-9, 1.0)?;
-        check("collapse_max_sweeps", self.collapse_max_sweeps as f64, 1.0, 10_000.0)?;
+        check(
+            "collapse_tolerance_fraction",
+            self.collapse_tolerance_fraction,
+            1e-9,
+            1.0,
+        )?;
+        check(
+            "collapse_max_sweeps",
+            self.collapse_max_sweeps as f64,
+            1.0,
+            10_000.0,
+        )?;
         check("kinematics_filter_s", self.kinematics_filter_s, 0.0, 1.0)?;
         check("spill_filter_s", self.spill_filter_s, 0.0, 5.0)?;
         check("rim_run_speed_m_s", self.rim_run_speed_m_s, 1e-3, 100.0)?;

@@ -16,7 +16,10 @@ pub struct PanPose {
 
 impl PanPose {
     pub fn new(position_m: Vec3, orientation: Quat) -> Self {
-        PanPose { position_m, orientation }
+        PanPose {
+            position_m,
+            orientation,
+        }
     }
     /// Pan-local point (m) → world point (m).
     pub fn to_world(&self, local: Vec3) -> Vec3 {

@@ -31,7 +31,15 @@ pub struct PileLimit {
 /// Relaxes `height_m` so that between neighbours `|e_i − e_j| ≤ tan θ · h_ij`, with
 /// `e = −ĝ · (x, f, z)` the elevation along the effective vertical and `h_ij` their
 /// horizontal separation. `force` is the force per unit mass in the pan frame (m/s²).
-pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_angle_rad: f64, tolerance_m: f64, max_sweeps: u32, pile: Option<PileLimit>) -> CollapseStats {
+pub fn collapse(
+    lattice: &Lattice,
+    height_m: &mut [f64],
+    force: Vec3,
+    repose_angle_rad: f64,
+    tolerance_m: f64,
+    max_sweeps: u32,
+    pile: Option<PileLimit>,
+) -> CollapseStats {
     let f_len = force.length();
     let mut stats = CollapseStats::default();
     if f_len <= 0.0 {
@@ -56,7 +64,11 @@ pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_ang
             if let Some(pl) = pile {
                 // pan-frame rise towards the wall ahead: f_ahead − f_behind ≤ slope · distance
                 let ahead = dx * pl.direction[0] + dz * pl.direction[1];
-                let (back, front, dist) = if ahead >= 0.0 { (i, j, ahead) } else { (j, i, -ahead) };
+                let (back, front, dist) = if ahead >= 0.0 {
+                    (i, j, ahead)
+                } else {
+                    (j, i, -ahead)
+                };
                 let over = height_m[front] - height_m[back] - pl.slope * dist;
                 if over > tolerance_m * 0.5 {
                     let delta = (0.5 * over).min(height_m[front]);
@@ -82,9 +94,14 @@ pub fn collapse(lattice: &Lattice, height_m: &mut [f64], force: Vec3, repose_ang
                 continue;
             }
             worst = worst.max(over);
-            let (from, to, sign) = if drop > 0.0 { (i, j, 1.0) } else { (j, i, -1.0) };
+            let (from, to, sign) = if drop > 0.0 {
+                (i, j, 1.0)
+            } else {
+                (j, i, -1.0)
+            };
             // Moving δ from `from` to `to` changes u by 2δ·sign; find the u' at the limit.
-            let u_target = limit_root(a, c, sin2, d2, u, sign).unwrap_or(u + sign * over / (-c).max(0.05));
+            let u_target =
+                limit_root(a, c, sin2, d2, u, sign).unwrap_or(u + sign * over / (-c).max(0.05));
             let delta = (0.5 * (u_target - u) * sign).clamp(0.0, height_m[from]);
             if delta <= 0.0 {
                 continue;
@@ -112,7 +129,10 @@ fn limit_root(a: f64, c: f64, sin2: f64, d2: f64, u: f64, sign: f64) -> Option<f
     let qc = a * a - sin2 * d2;
     let mut best: Option<f64> = None;
     let mut consider = |r: f64| {
-        if (r - u) * sign > 0.0 && (a + c * r) * sign >= 0.0 && best.is_none_or(|b| (r - u).abs() < (b - u).abs()) {
+        if (r - u) * sign > 0.0
+            && (a + c * r) * sign >= 0.0
+            && best.is_none_or(|b| (r - u).abs() < (b - u).abs())
+        {
             best = Some(r);
         }
     };
@@ -158,7 +178,10 @@ mod tests {
         for (k, &[i, j]) in l.pairs.iter().enumerate() {
             let [dx, dz] = l.pair_offset[k];
             let slope = (h[i as usize] - h[j as usize]).abs() / libm::hypot(dx, dz);
-            assert!(slope <= theta.tan() + 2.0 * tol / libm::hypot(dx, dz) + 1e-9, "slope {slope}");
+            assert!(
+                slope <= theta.tan() + 2.0 * tol / libm::hypot(dx, dz) + 1e-9,
+                "slope {slope}"
+            );
         }
         assert!(h[0] < 0.5 * 0.2, "the column fell");
         assert!(h.iter().all(|&f| f >= 0.0));
@@ -179,10 +202,22 @@ mod tests {
                 assert!(xs > 0.0, "rice moves towards +x, the low side");
                 // Along the tilt, the surface now stands at θ to the horizontal: in the pan
                 // frame it rises towards the low wall at tan(β − θ) (boundary A's slope).
-                let row: Vec<usize> = (0..l.len()).filter(|&i| l.z[i].abs() < 1e-9 && l.x[i].abs() < 0.09 && h[i] > 0.0).collect();
-                let (lo, hi) = (row.iter().min_by(|&&p, &&q| l.x[p].total_cmp(&l.x[q])).unwrap(), row.iter().max_by(|&&p, &&q| l.x[p].total_cmp(&l.x[q])).unwrap());
+                let row: Vec<usize> = (0..l.len())
+                    .filter(|&i| l.z[i].abs() < 1e-9 && l.x[i].abs() < 0.09 && h[i] > 0.0)
+                    .collect();
+                let (lo, hi) = (
+                    row.iter()
+                        .min_by(|&&p, &&q| l.x[p].total_cmp(&l.x[q]))
+                        .unwrap(),
+                    row.iter()
+                        .max_by(|&&p, &&q| l.x[p].total_cmp(&l.x[q]))
+                        .unwrap(),
+                );
                 let slope = (h[*hi] - h[*lo]) / (l.x[*hi] - l.x[*lo]);
-                assert!((slope - (t - theta).tan()).abs() < 0.02, "pan-frame slope {slope}");
+                assert!(
+                    (slope - (t - theta).tan()).abs() < 0.02,
+                    "pan-frame slope {slope}"
+                );
             }
         }
     }

@@ -98,7 +98,10 @@ impl fmt::Display for ConfigError {
             ConfigError::Container(e) => write!(f, "{e}"),
             ConfigError::Lattice(e) => write!(f, "{e}"),
             ConfigError::Param(e) => write!(f, "{e}"),
-            ConfigError::Volume(v) => write!(f, "rice volume {v} m³ must be finite and between 0 and the pan's volume to the rim"),
+            ConfigError::Volume(v) => write!(
+                f,
+                "rice volume {v} m³ must be finite and between 0 and the pan's volume to the rim"
+            ),
         }
     }
 }
@@ -143,7 +146,11 @@ impl Volumes {
     /// |pan + air + landed − initial| / initial.
     pub fn closure_rel_error(&self) -> f64 {
         let total = self.pan_m3 + self.air_m3 + self.plate_m3 + self.counter_m3;
-        if self.initial_m3 > 0.0 { (total - self.initial_m3).abs() / self.initial_m3 } else { total.abs() }
+        if self.initial_m3 > 0.0 {
+            (total - self.initial_m3).abs() / self.initial_m3
+        } else {
+            total.abs()
+        }
     }
 }
 
@@ -197,30 +204,60 @@ pub struct Simulation {
 impl Simulation {
     pub fn new(config: SimConfig) -> Result<Simulation, ConfigError> {
         config.params.validate().map_err(ConfigError::Param)?;
-        let lattice = Lattice::new(&config.container, config.lattice).map_err(ConfigError::Lattice)?;
+        let lattice =
+            Lattice::new(&config.container, config.lattice).map_err(ConfigError::Lattice)?;
         let capacity = config.container.area_m2() * config.container.wall_height_m().max(0.01);
         if !config.volume_m3.is_finite() || config.volume_m3 < 0.0 || config.volume_m3 > capacity {
             return Err(ConfigError::Volume(config.volume_m3));
         }
-        if !config.initial_pose.position_m.is_finite() || !config.initial_pose.orientation.is_finite() {
+        if !config.initial_pose.position_m.is_finite()
+            || !config.initial_pose.orientation.is_finite()
+        {
             return Err(ConfigError::Param("initial pose must be finite".into()));
         }
         let plate_c = Container::plate();
-        let plate_l = Lattice::new(&plate_c, LatticeSpec::Ring { rings: config.scene.plate_rings }).map_err(ConfigError::Lattice)?;
+        let plate_l = Lattice::new(
+            &plate_c,
+            LatticeSpec::Ring {
+                rings: config.scene.plate_rings,
+            },
+        )
+        .map_err(ConfigError::Lattice)?;
         let [cx, cz] = config.scene.counter_size_m;
-        let counter_c = Container::new(&[[-cx / 2.0, -cz / 2.0], [cx / 2.0, -cz / 2.0], [cx / 2.0, cz / 2.0], [-cx / 2.0, cz / 2.0]], 0.0).map_err(ConfigError::Container)?;
-        let counter_l = Lattice::new(&counter_c, LatticeSpec::Square { spacing_m: config.scene.counter_spacing_m }).map_err(ConfigError::Lattice)?;
+        let counter_c = Container::new(
+            &[
+                [-cx / 2.0, -cz / 2.0],
+                [cx / 2.0, -cz / 2.0],
+                [cx / 2.0, cz / 2.0],
+                [-cx / 2.0, cz / 2.0],
+            ],
+            0.0,
+        )
+        .map_err(ConfigError::Container)?;
+        let counter_l = Lattice::new(
+            &counter_c,
+            LatticeSpec::Square {
+                spacing_m: config.scene.counter_spacing_m,
+            },
+        )
+        .map_err(ConfigError::Lattice)?;
         let mut pan = Heap::new(config.container.clone(), lattice);
         let even = config.volume_m3 / (pan.lattice.cell_area_m2 * pan.lattice.len() as f64);
         pan.height_m.iter_mut().for_each(|f| *f = even);
         pan.previous_height_m.clone_from(&pan.height_m);
         let initial = pan.volume_m3();
-        let pose = PanPose { position_m: config.initial_pose.position_m, orientation: config.initial_pose.orientation.normalized() };
+        let pose = PanPose {
+            position_m: config.initial_pose.position_m,
+            orientation: config.initial_pose.orientation.normalized(),
+        };
         let kinematics = Kinematics::at_rest(pose, config.params.gravity_m_s2);
         let spill_force = kinematics.motion().origin_force_pan_m_s2;
         let mut sim = Simulation {
             plate_pose: PanPose::new(config.scene.plate_position_m, Quat::IDENTITY),
-            counter_pose: PanPose::new(Vec3::new(0.0, config.scene.counter_height_m, 0.0), Quat::IDENTITY),
+            counter_pose: PanPose::new(
+                Vec3::new(0.0, config.scene.counter_height_m, 0.0),
+                Quat::IDENTITY,
+            ),
             plate: Heap::new(plate_c, plate_l),
             counter: Heap::new(counter_c, counter_l),
             pan,
@@ -246,10 +283,17 @@ impl Simulation {
     /// new initial volume (everything else is emptied).
     pub fn set_pan_heights(&mut self, heights_m: &[f64]) -> Result<(), StepError> {
         if heights_m.len() != self.pan.lattice.len() {
-            return Err(StepError::Heights(format!("{} heights given for {} lattice points", heights_m.len(), self.pan.lattice.len())));
+            return Err(StepError::Heights(format!(
+                "{} heights given for {} lattice points",
+                heights_m.len(),
+                self.pan.lattice.len()
+            )));
         }
         if let Some(i) = heights_m.iter().position(|f| !f.is_finite() || *f < 0.0) {
-            return Err(StepError::Heights(format!("height {} at point {i} must be finite and ≥ 0", heights_m[i])));
+            return Err(StepError::Heights(format!(
+                "height {} at point {i} must be finite and ≥ 0",
+                heights_m[i]
+            )));
         }
         self.pan.height_m.copy_from_slice(heights_m);
         self.pan.previous_height_m.copy_from_slice(heights_m);
@@ -278,13 +322,20 @@ impl Simulation {
         }
         let pose = validate_pose(pose)?;
         let p = self.config.params.clone();
-        self.pan.previous_height_m.copy_from_slice(&self.pan.height_m);
+        self.pan
+            .previous_height_m
+            .copy_from_slice(&self.pan.height_m);
         self.stats = StepStats::default();
 
         // Motion → force (pan frame).
         let motion = *self.kinematics.update(dt_s, pose, p.kinematics_filter_s);
-        let k = if p.spill_filter_s > 0.0 { 1.0 - libm::exp(-dt_s / p.spill_filter_s) } else { 1.0 };
-        self.spill_force_m_s2 = self.spill_force_m_s2 + (motion.origin_force_pan_m_s2 - self.spill_force_m_s2) * k;
+        let k = if p.spill_filter_s > 0.0 {
+            1.0 - libm::exp(-dt_s / p.spill_filter_s)
+        } else {
+            1.0
+        };
+        self.spill_force_m_s2 =
+            self.spill_force_m_s2 + (motion.origin_force_pan_m_s2 - self.spill_force_m_s2) * k;
 
         // Lattice model (2.1–2.17), then the repose collapse.
         let group = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
@@ -297,12 +348,22 @@ impl Simulation {
                 Model::Thesis | Model::LatticeOnly => self.sliding_surface(&group, force, dt_s),
             };
             if let Some((surface, added)) = surface {
-                volume_correction::add_and_correct(&self.pan.lattice, &mut self.pan.height_m, &surface, group.volume_m3, added, self.pan_volume_m3);
+                volume_correction::add_and_correct(
+                    &self.pan.lattice,
+                    &mut self.pan.height_m,
+                    &surface,
+                    group.volume_m3,
+                    added,
+                    self.pan_volume_m3,
+                );
                 pushed = Some(surface);
             }
         }
         if self.config.model != Model::ThesisStrict {
-            let pile = pushed.map(|s| repose_collapse::PileLimit { direction: s.direction, slope: self.pile_slope(force) });
+            let pile = pushed.map(|s| repose_collapse::PileLimit {
+                direction: s.direction,
+                slope: self.pile_slope(force),
+            });
             self.stats.collapse_sweeps = self.collapse_pan(force, pile);
             if let Some(surface) = pushed {
                 self.stop_at_wall(&group, &surface, force);
@@ -313,9 +374,24 @@ impl Simulation {
         if self.config.model == Model::LatticeOnly {
             lattice_only::gather_thin_layers(&self.pan.lattice, &mut self.pan.height_m);
         } else {
-            let a = spill_boundary::boundary_a(&self.pan.container, self.spill_force_m_s2, p.repose_angle_rad);
-            spill_boundary::spill_boundary(&self.pan.container, &self.pan.lattice, &a, p.repose_angle_rad, &mut self.pan.spill_boundary_m);
-            let spilled = spill_boundary::spill(&self.pan.lattice, &mut self.pan.height_m, &self.pan.spill_boundary_m, &mut self.pan.spill_carry_m3);
+            let a = spill_boundary::boundary_a(
+                &self.pan.container,
+                self.spill_force_m_s2,
+                p.repose_angle_rad,
+            );
+            spill_boundary::spill_boundary(
+                &self.pan.container,
+                &self.pan.lattice,
+                &a,
+                p.repose_angle_rad,
+                &mut self.pan.spill_boundary_m,
+            );
+            let spilled = spill_boundary::spill(
+                &self.pan.lattice,
+                &mut self.pan.height_m,
+                &self.pan.spill_boundary_m,
+                &mut self.pan.spill_carry_m3,
+            );
             self.pan_volume_m3 -= spilled;
             self.stats.spilled_m3 = spilled;
             self.free_fall_stage(dt_s, &motion, &a);
@@ -333,7 +409,12 @@ impl Simulation {
     /// The thesis model's deformation surface: the group slides (static friction to start,
     /// kinetic friction while moving, 2.12's `F'_s`, `F'_k`), and the surface moves its
     /// centroid by the sliding distance this step, no further than the wall allows.
-    fn sliding_surface(&mut self, group: &deformation_surface::GroupMoments, force: Vec3, dt_s: f64) -> Option<(Surface, f64)> {
+    fn sliding_surface(
+        &mut self,
+        group: &deformation_surface::GroupMoments,
+        force: Vec3,
+        dt_s: f64,
+    ) -> Option<(Surface, f64)> {
         let p = &self.config.params;
         let press = -force.y; // normal part: presses the rice onto the floor
         let drive = [force.x, force.z];
@@ -370,7 +451,14 @@ impl Simulation {
             return None;
         }
         let dir = [u[0] / speed, u[1] / speed];
-        let reaction = wall_reaction::pressed_contact(&self.pan.lattice, &self.pan.height_m, group.volume_m3, dir, p.wall_gain, p.reach_m);
+        let reaction = wall_reaction::pressed_contact(
+            &self.pan.lattice,
+            &self.pan.height_m,
+            group.volume_m3,
+            dir,
+            p.wall_gain,
+            p.reach_m,
+        );
         let a = wall_reaction::semi_major_radius(p.reach_m, reaction);
         if a <= 0.0 {
             self.slide_velocity_m_s = [0.0, 0.0];
@@ -379,14 +467,18 @@ impl Simulation {
         }
         let mut surface = Surface {
             direction: dir,
-            position_m: [group.centroid_m[0] + dir[0] * a, group.centroid_m[1] + dir[1] * a],
+            position_m: [
+                group.centroid_m[0] + dir[0] * a,
+                group.centroid_m[1] + dir[1] * a,
+            ],
             semi_major_m: a,
             height_m: 0.0,
             half_length_m: 0.5 * p.cylinder_length_m,
             plate_fraction: p.plate_fraction,
             plate_reach_m: p.reach_m,
         };
-        let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
+        let sm =
+            deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
         let pile_slope = self.pile_slope(force);
         let (b, lambda) = deformation_surface::plan(group, &sm, &surface, speed * dt_s, pile_slope);
         // The plate never stands taller than H_m (3.3.2).
@@ -402,7 +494,8 @@ impl Simulation {
         if b <= 0.0 {
             return None;
         }
-        let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
+        let sm =
+            deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
         self.stats.centroid_shift_m = deformation_surface::effect(group, &sm, &surface, b).shift_m;
         Some((surface, b * sm.volume_m2))
     }
@@ -411,23 +504,40 @@ impl Simulation {
     fn collapse_pan(&mut self, force: Vec3, pile: Option<repose_collapse::PileLimit>) -> u32 {
         let p = &self.config.params;
         let tol = p.collapse_tolerance_fraction * self.pan.lattice.spacing_m;
-        repose_collapse::collapse(&self.pan.lattice, &mut self.pan.height_m, force, p.repose_angle_rad, tol, p.collapse_max_sweeps, pile).sweeps
+        repose_collapse::collapse(
+            &self.pan.lattice,
+            &mut self.pan.height_m,
+            force,
+            p.repose_angle_rad,
+            tol,
+            p.collapse_max_sweeps,
+            pile,
+        )
+        .sweeps
     }
 
     /// The wall's reaction, judged on the whole step: once the push and the collapse together
     /// move the centroid by less than a tenth of the sliding distance, the rice rests against
     /// the wall (`a → 0`): the step is undone (only the collapse runs) and the group stays at
     /// rest until the force changes.
-    fn stop_at_wall(&mut self, before: &deformation_surface::GroupMoments, surface: &Surface, force: Vec3) {
+    fn stop_at_wall(
+        &mut self,
+        before: &deformation_surface::GroupMoments,
+        surface: &Surface,
+        force: Vec3,
+    ) {
         let after = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
         let d = surface.direction;
-        let shift = (after.centroid_m[0] - before.centroid_m[0]) * d[0] + (after.centroid_m[1] - before.centroid_m[1]) * d[1];
+        let shift = (after.centroid_m[0] - before.centroid_m[0]) * d[0]
+            + (after.centroid_m[1] - before.centroid_m[1]) * d[1];
         let wanted = self.stats.centroid_shift_m; // what the surface alone would have moved
         self.stats.centroid_shift_m = shift;
         if shift > 0.1 * wanted {
             return;
         }
-        self.pan.height_m.copy_from_slice(&self.pan.previous_height_m);
+        self.pan
+            .height_m
+            .copy_from_slice(&self.pan.previous_height_m);
         self.stats.collapse_sweeps += self.collapse_pan(force, None);
         self.slide_velocity_m_s = [0.0, 0.0];
         self.sliding = false;
@@ -450,7 +560,12 @@ impl Simulation {
     }
 
     /// The equations as printed: `a` from 2.6–2.11 with all wall contact, `b` from 2.12.
-    fn printed_surface(&mut self, group: &deformation_surface::GroupMoments, force: Vec3, dt_s: f64) -> Option<(Surface, f64)> {
+    fn printed_surface(
+        &mut self,
+        group: &deformation_surface::GroupMoments,
+        force: Vec3,
+        dt_s: f64,
+    ) -> Option<(Surface, f64)> {
         let p = &self.config.params;
         let press = (-force.y).max(0.0);
         let f_len = libm::hypot(force.x, force.z);
@@ -459,9 +574,19 @@ impl Simulation {
         }
         let alpha = libm::atan2(force.z, force.x); // 2.3
         let dir = [libm::cos(alpha), libm::sin(alpha)]; // 2.4
-        let reaction = wall_reaction::printed(&self.pan.lattice, &self.pan.height_m, group.volume_m3, dir, p.strict_wall_gain, p.reach_m);
+        let reaction = wall_reaction::printed(
+            &self.pan.lattice,
+            &self.pan.height_m,
+            group.volume_m3,
+            dir,
+            p.strict_wall_gain,
+            p.reach_m,
+        );
         let a = wall_reaction::semi_major_radius(p.reach_m, reaction); // 2.11
-        let b = p.strict_height_gain * (f_len - p.mu_kinetic * press) * libm::sqrt(group.volume_m3) * dt_s; // 2.12
+        let b = p.strict_height_gain
+            * (f_len - p.mu_kinetic * press)
+            * libm::sqrt(group.volume_m3)
+            * dt_s; // 2.12
         self.stats.semi_major_m = a;
         self.stats.surface_height_m = b;
         if a <= 0.0 || b <= 0.0 {
@@ -469,26 +594,46 @@ impl Simulation {
         }
         let surface = Surface {
             direction: dir,
-            position_m: [group.centroid_m[0] + dir[0] * a, group.centroid_m[1] + dir[1] * a], // 2.5
+            position_m: [
+                group.centroid_m[0] + dir[0] * a,
+                group.centroid_m[1] + dir[1] * a,
+            ], // 2.5
             semi_major_m: a,
             height_m: b,
             half_length_m: 0.5 * p.cylinder_length_m,
             plate_fraction: 0.0,
             plate_reach_m: 0.0,
         };
-        let sm = deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
+        let sm =
+            deformation_surface::surface_moments(&self.pan.lattice, &self.pan.height_m, &surface);
         self.stats.centroid_shift_m = deformation_surface::effect(group, &sm, &surface, b).shift_m;
         Some((surface, b * sm.volume_m2))
     }
 
     fn free_fall_stage(&mut self, dt_s: f64, motion: &PanMotion, a: &BoundaryA) {
         let p = &self.config.params;
-        self.free_fall.emit(&mut self.pan, motion, a, p.repose_angle_rad, p.rim_run_speed_m_s, p.particle_capacity, p.max_clump, self.config.seed, self.step_index.wrapping_mul(4) + 3);
+        self.free_fall.emit(
+            &mut self.pan,
+            motion,
+            a,
+            p.repose_angle_rad,
+            p.rim_run_speed_m_s,
+            p.particle_capacity,
+            p.max_clump,
+            self.config.seed,
+            self.step_index.wrapping_mul(4) + 3,
+        );
         let landed = self.free_fall.advance(
             dt_s,
             p.gravity_m_s2,
             motion,
-            Bodies { pan: &mut self.pan, plate: &mut self.plate, plate_pose: &self.plate_pose, counter: &mut self.counter, counter_pose: &self.counter_pose },
+            Bodies {
+                pan: &mut self.pan,
+                plate: &mut self.plate,
+                plate_pose: &self.plate_pose,
+                counter: &mut self.counter,
+                counter_pose: &self.counter_pose,
+            },
         );
         self.pan_volume_m3 += landed.pan_m3;
     }
@@ -499,7 +644,15 @@ impl Simulation {
         for heap in [&mut self.plate, &mut self.counter] {
             if heap.disturbed {
                 let tol = p.collapse_tolerance_fraction * heap.lattice.spacing_m;
-                let c = repose_collapse::collapse(&heap.lattice, &mut heap.height_m, down, p.repose_angle_rad, tol, p.collapse_max_sweeps, None);
+                let c = repose_collapse::collapse(
+                    &heap.lattice,
+                    &mut heap.height_m,
+                    down,
+                    p.repose_angle_rad,
+                    tol,
+                    p.collapse_max_sweeps,
+                    None,
+                );
                 heap.disturbed = c.residual_m > tol;
             }
         }
@@ -507,17 +660,31 @@ impl Simulation {
 
     fn draw(&mut self) {
         let p = &self.config.params;
-        let dt = if self.time_s > 0.0 && self.step_index > 0 { self.time_s / self.step_index as f64 } else { existence_probability::REFERENCE_FRAME_S };
+        let dt = if self.time_s > 0.0 && self.step_index > 0 {
+            self.time_s / self.step_index as f64
+        } else {
+            existence_probability::REFERENCE_FRAME_S
+        };
         let seed = self.config.seed;
         let base = self.step_index.wrapping_mul(4);
         if self.config.model == Model::LatticeOnly {
             existence_probability::draw_mesh_only(&mut self.pan);
         } else {
-            let s = DrawSettings { seed, stream: base, dt_s: dt, stillness_m: p.stillness_fraction * self.pan.lattice.spacing_m };
+            let s = DrawSettings {
+                seed,
+                stream: base,
+                dt_s: dt,
+                stillness_m: p.stillness_fraction * self.pan.lattice.spacing_m,
+            };
             existence_probability::draw(&mut self.pan, &s);
         }
         for (k, heap) in [&mut self.plate, &mut self.counter].into_iter().enumerate() {
-            let s = DrawSettings { seed, stream: base + 1 + k as u64, dt_s: dt, stillness_m: p.stillness_fraction * heap.lattice.spacing_m };
+            let s = DrawSettings {
+                seed,
+                stream: base + 1 + k as u64,
+                dt_s: dt,
+                stillness_m: p.stillness_fraction * heap.lattice.spacing_m,
+            };
             existence_probability::draw(heap, &s);
             heap.previous_height_m.copy_from_slice(&heap.height_m);
         }
@@ -567,7 +734,10 @@ impl Simulation {
     }
     /// Changes the angle of repose, rad; refused (with the reason) outside 1°–80°.
     pub fn set_repose_angle(&mut self, rad: f64) -> Result<(), String> {
-        self.set_params(Params { repose_angle_rad: rad, ..self.config.params.clone() })
+        self.set_params(Params {
+            repose_angle_rad: rad,
+            ..self.config.params.clone()
+        })
     }
     /// Replaces every parameter at once; refused (with the reason) if any is invalid.
     pub fn set_params(&mut self, params: Params) -> Result<(), String> {
@@ -587,5 +757,8 @@ fn validate_pose(pose: PanPose) -> Result<PanPose, StepError> {
     if !q.is_finite() || !(0.5..=2.0).contains(&n) {
         return Err(StepError::Orientation(q.to_array()));
     }
-    Ok(PanPose { position_m: p, orientation: q.normalized() })
+    Ok(PanPose {
+        position_m: p,
+        orientation: q.normalized(),
+    })
 }

@@ -32,8 +32,16 @@ pub fn boundary_a(container: &Container, force: Vec3, repose_angle_rad: f64) -> 
         }
     }
     let angle = repose_angle_rad - tilt;
-    let slope = if angle <= -core::f64::consts::FRAC_PI_2 + 1e-9 { f64::NEG_INFINITY } else { libm::tan(angle) };
-    BoundaryA { lowest_edge: lowest.0, slope, tilt_rad: tilt }
+    let slope = if angle <= -core::f64::consts::FRAC_PI_2 + 1e-9 {
+        f64::NEG_INFINITY
+    } else {
+        libm::tan(angle)
+    };
+    BoundaryA {
+        lowest_edge: lowest.0,
+        slope,
+        tilt_rad: tilt,
+    }
 }
 
 /// `A_ij = L_ij tan(θ − β) + K_S` (3.4–3.6), m.
@@ -42,7 +50,9 @@ pub fn height_a(container: &Container, a: &BoundaryA, x: f64, z: f64) -> f64 {
     if a.slope == f64::NEG_INFINITY {
         return f64::NEG_INFINITY;
     }
-    let l = container.edges()[a.lowest_edge].inside_distance(x, z).max(0.0); // 3.4
+    let l = container.edges()[a.lowest_edge]
+        .inside_distance(x, z)
+        .max(0.0); // 3.4
     l * a.slope + container.wall_height_m()
 }
 
@@ -53,7 +63,13 @@ pub fn height_b(edge_distance_m: f64, tan_theta: f64, wall_height_m: f64) -> f64
 }
 
 /// Writes `K_ij = min(A_ij, B_ij)` (3.9) for every point.
-pub fn spill_boundary(container: &Container, lattice: &Lattice, a: &BoundaryA, repose_angle_rad: f64, out_m: &mut [f64]) {
+pub fn spill_boundary(
+    container: &Container,
+    lattice: &Lattice,
+    a: &BoundaryA,
+    repose_angle_rad: f64,
+    out_m: &mut [f64],
+) {
     let tan_theta = libm::tan(repose_angle_rad);
     let k_s = container.wall_height_m();
     for i in 0..lattice.len() {
@@ -65,7 +81,12 @@ pub fn spill_boundary(container: &Container, lattice: &Lattice, a: &BoundaryA, r
 
 /// The spill (3.11, 3.12): `O_ij = f − K_ij` where `f > K_ij` leaves the heightfield and is
 /// added to the point's carry (m³) for the free-fall stage. Returns `A Σ O_ij`, m³.
-pub fn spill(lattice: &Lattice, height_m: &mut [f64], boundary_m: &[f64], carry_m3: &mut [f64]) -> f64 {
+pub fn spill(
+    lattice: &Lattice,
+    height_m: &mut [f64],
+    boundary_m: &[f64],
+    carry_m3: &mut [f64],
+) -> f64 {
     let area = lattice.cell_area_m2;
     let mut spilled = 0.0;
     for i in 0..height_m.len() {
@@ -84,7 +105,12 @@ pub fn spill(lattice: &Lattice, height_m: &mut [f64], boundary_m: &[f64], carry_
 /// The most rice the container holds under `K = min(A, B)` when tilted by `tilt_rad` (pan at
 /// rest, so `β` is the tilt), m³: `∫ max(0, min(A, B)) dA` over the floor, by midpoint
 /// quadrature on a square grid of `resolution_m`.
-pub fn capacity_m3(container: &Container, repose_angle_rad: f64, tilt_rad: f64, resolution_m: f64) -> f64 {
+pub fn capacity_m3(
+    container: &Container,
+    repose_angle_rad: f64,
+    tilt_rad: f64,
+    resolution_m: f64,
+) -> f64 {
     let force = Vec3::new(libm::sin(tilt_rad), -libm::cos(tilt_rad), 0.0);
     let a = boundary_a(container, force, repose_angle_rad);
     let tan_theta = libm::tan(repose_angle_rad);
@@ -100,7 +126,11 @@ pub fn capacity_m3(container: &Container, repose_angle_rad: f64, tilt_rad: f64, 
         while z < hi[1] {
             let d = container.inside_distance(x, z);
             if d >= 0.0 {
-                let k = height_a(container, &a, x, z).min(height_b(d, tan_theta, container.wall_height_m()));
+                let k = height_a(container, &a, x, z).min(height_b(
+                    d,
+                    tan_theta,
+                    container.wall_height_m(),
+                ));
                 sum += k.max(0.0);
             }
             z += resolution_m;
@@ -151,7 +181,10 @@ mod tests {
             let ha = height_a(&pan, &a, l.x[i], l.z[i]);
             let hb = height_b(l.edge_distance_m[i], theta.tan(), 0.064);
             assert_eq!(k[i], ha.min(hb)); // 3.9
-            assert!(k[i] >= 0.064 - 1e-12, "below the angle of repose nothing inside is under the rim");
+            assert!(
+                k[i] >= 0.064 - 1e-12,
+                "below the angle of repose nothing inside is under the rim"
+            );
         }
         let m0 = k[0] - l.spacing_m; // 3.10
         assert!(m0 < k[0]);
@@ -159,7 +192,11 @@ mod tests {
 
     #[test]
     fn spill_removes_only_what_stands_above_k() {
-        let l = Lattice::new(&Container::round_pan(), crate::lattice::LatticeSpec::Ring { rings: 4 }).unwrap();
+        let l = Lattice::new(
+            &Container::round_pan(),
+            crate::lattice::LatticeSpec::Ring { rings: 4 },
+        )
+        .unwrap();
         let mut h = vec![0.05; l.len()];
         let mut k = vec![0.1; l.len()];
         k[2] = 0.03;

@@ -9,7 +9,14 @@ use crate::lattice::Lattice;
 /// `target_volume_m3` (2.16, 2.17), in one pass. `added_volume_m3` is `A Σ b Y`, known from
 /// [`crate::deformation_surface::surface_moments`]. Heights that fall below
 /// [`HEIGHT_EPSILON_M`] are snapped to zero (no subnormals).
-pub fn add_and_correct(lattice: &Lattice, height_m: &mut [f64], surface: &Surface, current_volume_m3: f64, added_volume_m3: f64, target_volume_m3: f64) {
+pub fn add_and_correct(
+    lattice: &Lattice,
+    height_m: &mut [f64],
+    surface: &Surface,
+    current_volume_m3: f64,
+    added_volume_m3: f64,
+    target_volume_m3: f64,
+) {
     let v_prime = current_volume_m3 + added_volume_m3; // 2.16
     if v_prime <= 0.0 {
         return;
@@ -17,7 +24,11 @@ pub fn add_and_correct(lattice: &Lattice, height_m: &mut [f64], surface: &Surfac
     let ratio = target_volume_m3 / v_prime; // 2.17
     let b = surface.height_m;
     let apply = |i: usize, f: &mut f64| {
-        let y = if b > 0.0 { b * surface.unit_height(lattice.x[i], lattice.z[i]) } else { 0.0 };
+        let y = if b > 0.0 {
+            b * surface.unit_height(lattice.x[i], lattice.z[i])
+        } else {
+            0.0
+        };
         let g = ratio * (*f + y);
         *f = if g < HEIGHT_EPSILON_M { 0.0 } else { g };
     };
@@ -25,11 +36,17 @@ pub fn add_and_correct(lattice: &Lattice, height_m: &mut [f64], surface: &Surfac
     {
         use rayon::prelude::*;
         if height_m.len() >= crate::PARALLEL_THRESHOLD {
-            height_m.par_iter_mut().enumerate().for_each(|(i, f)| apply(i, f));
+            height_m
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, f)| apply(i, f));
             return;
         }
     }
-    height_m.iter_mut().enumerate().for_each(|(i, f)| apply(i, f));
+    height_m
+        .iter_mut()
+        .enumerate()
+        .for_each(|(i, f)| apply(i, f));
 }
 
 /// Rescales the heights so that their area-weighted volume is exactly `target_volume_m3`
@@ -50,9 +67,19 @@ mod tests {
     #[test]
     fn volume_correction_keeps_v_exactly() {
         let l = Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap();
-        let mut h: Vec<f64> = (0..l.len()).map(|i| 0.01 + 0.005 * libm::sin(i as f64)).collect();
+        let mut h: Vec<f64> = (0..l.len())
+            .map(|i| 0.01 + 0.005 * libm::sin(i as f64))
+            .collect();
         let v = l.cell_area_m2 * h.iter().sum::<f64>();
-        let s = Surface { direction: [0.6, 0.8], position_m: [0.02, 0.03], semi_major_m: 0.05, height_m: 0.003, half_length_m: 0.2, plate_fraction: 0.25, plate_reach_m: 0.05 };
+        let s = Surface {
+            direction: [0.6, 0.8],
+            position_m: [0.02, 0.03],
+            semi_major_m: 0.05,
+            height_m: 0.003,
+            half_length_m: 0.2,
+            plate_fraction: 0.25,
+            plate_reach_m: 0.05,
+        };
         let sm = surface_moments(&l, &h, &s);
         add_and_correct(&l, &mut h, &s, v, s.height_m * sm.volume_m2, v);
         let v_after = l.cell_area_m2 * h.iter().sum::<f64>();

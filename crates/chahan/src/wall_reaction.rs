@@ -7,7 +7,14 @@ use crate::lattice::Lattice;
 /// `|N'_s| = T · Σ_wall f A max(0, n̂ · Ŝ)`; here normalised by the group's volume and scaled
 /// by the reach so that `|N'_s|` is a length comparable with `a` at any lattice resolution.
 /// Returns `|N'_s|`, m.
-pub fn pressed_contact(lattice: &Lattice, height_m: &[f64], volume_m3: f64, direction: [f64; 2], wall_gain: f64, reach_m: f64) -> f64 {
+pub fn pressed_contact(
+    lattice: &Lattice,
+    height_m: &[f64],
+    volume_m3: f64,
+    direction: [f64; 2],
+    wall_gain: f64,
+    reach_m: f64,
+) -> f64 {
     if volume_m3 <= 0.0 {
         return 0.0;
     }
@@ -25,7 +32,14 @@ pub fn pressed_contact(lattice: &Lattice, height_m: &[f64], volume_m3: f64, dire
 /// The equations as printed: `V_s` (2.7), `G_s` (2.8), `N_s = −|V_s| G_s/|G_s|` (2.6) and
 /// `|N'_s| = |N_s| T cos(π − φ + ψ)` (2.9, 2.10), clamped at 0 when `N_s` does not oppose the
 /// force; normalised like [`pressed_contact`]. Returns `|N'_s|`, m.
-pub fn printed(lattice: &Lattice, height_m: &[f64], volume_m3: f64, direction: [f64; 2], wall_gain: f64, reach_m: f64) -> f64 {
+pub fn printed(
+    lattice: &Lattice,
+    height_m: &[f64],
+    volume_m3: f64,
+    direction: [f64; 2],
+    wall_gain: f64,
+    reach_m: f64,
+) -> f64 {
     let (mut vs, mut gx, mut gz) = (0.0, 0.0, 0.0);
     for &i in &lattice.wall_points {
         let f = height_m[i as usize];
@@ -51,7 +65,11 @@ pub fn printed(lattice: &Lattice, height_m: &[f64], volume_m3: f64, direction: [
 
 /// Semi-major radius (2.11): `a = T − |N'_s|` while the reach exceeds the reaction, else 0, m.
 pub fn semi_major_radius(reach_m: f64, reaction_m: f64) -> f64 {
-    if reach_m >= reaction_m { reach_m - reaction_m } else { 0.0 }
+    if reach_m >= reaction_m {
+        reach_m - reaction_m
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -71,9 +89,16 @@ mod tests {
         let v = 0.02 * l.cell_area_m2 * l.len() as f64;
         let pressed = pressed_contact(&l, &h, v, [1.0, 0.0], 1.0, 0.06);
         // Only the +x half of the wall ring counts, weighted by cos: Σcos⁺ ≈ n_wall/π.
-        let expected = 0.06 * 0.02 * l.cell_area_m2 * (l.wall_points.len() as f64 / core::f64::consts::PI) / v;
-        assert!((pressed / expected - 1.0).abs() < 0.02, "{pressed} vs {expected}");
-        assert!(semi_major_radius(0.06, pressed) > 0.05, "a full pan can still slide");
+        let expected =
+            0.06 * 0.02 * l.cell_area_m2 * (l.wall_points.len() as f64 / core::f64::consts::PI) / v;
+        assert!(
+            (pressed / expected - 1.0).abs() < 0.02,
+            "{pressed} vs {expected}"
+        );
+        assert!(
+            semi_major_radius(0.06, pressed) > 0.05,
+            "a full pan can still slide"
+        );
     }
 
     #[test]
