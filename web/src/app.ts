@@ -20,7 +20,7 @@ import { PointerInput } from './input/pointer';
 import { GamepadInput } from './input/gamepad';
 import { PhoneInput } from './input/phone';
 import { XRInput } from './input/xr';
-import { parseRecording, type Recording } from './recording/format';
+import { parseRecording, type ParsedRecording } from './recording/format';
 import { RecordingPlayer } from './recording/player';
 import { Recorder } from './recording/recorder';
 import { buildKitchen, makeEnvironment, makeKitchenTextures, type KitchenTextures } from './scene/kitchen';
@@ -438,10 +438,9 @@ export class App {
 
   /** Replays a recording live: fresh rice, poses from the file at simulation time. */
   startReplay(text: string, name: string): void {
-    let rec: Recording;
+    let rec: ParsedRecording;
     try {
       rec = parseRecording(text);
-      if (rec.samples.length === 0) throw new Error('the recording has no samples');
     } catch (e) {
       toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
       return;
@@ -451,7 +450,8 @@ export class App {
     this.player = { player, t: 0, name };
     const first = player.sample(0);
     if (first) this.driver.snapTo(first);
-    toast(`Replaying ${name} (${player.duration.toFixed(1)} s).`);
+    const warn = rec.warnings.length ? ` ${rec.warnings.length} implausible sample(s) will be filtered (first: ${rec.warnings[0]}).` : '';
+    toast(`Replaying ${name} (${player.duration.toFixed(1)} s).${warn}`, warn ? 8000 : 4000);
   }
 
   stopReplay(): void {

@@ -88,9 +88,9 @@ fn shake() -> Recording {
 
 /// Rest 1 s, move over the plate in 2 s, tip to 120° in 2.5 s, hold 2 s, level again in 1.5 s.
 fn tip_out() -> Recording {
-    let over_plate = Vec3::new(0.28, 0.22, 0.0);
+    let over_plate = Vec3::new(0.20, 0.22, 0.0);
     Recording::from_fn(
-        "Rest 1 s; move the pan over the plate (x 0 -> 0.28 m, y 0.15 -> 0.22 m) in 2 s; tip to 120° (pan +x side down) over 2.5 s; hold 2 s; back to level over 1.5 s.",
+        "Rest 1 s; move the pan over the plate (x 0 -> 0.20 m, y 0.15 -> 0.22 m) in 2 s; tip to 120° (pan +x side down) over 2.5 s; hold 2 s; back to level over 1.5 s.",
         HZ,
         9.0,
         |t| {
@@ -224,7 +224,7 @@ mod tests {
     fn tip_out_reaches_the_plate() {
         let r = tip_out();
         let p = r.pose_at(4.0).position_m;
-        assert!((p - Vec3::new(0.28, 0.22, 0.0)).length() < 1e-12);
+        assert!((p - Vec3::new(0.20, 0.22, 0.0)).length() < 1e-12);
     }
 
     #[test]

@@ -95,8 +95,10 @@ impl FreeFall {
         let k_s = pan.container.wall_height_m();
         for i in 0..pan.lattice.len() {
             let mut draw = 0u64;
-            while pan.spill_carry_m3[i] >= unit {
-                let whole = (pan.spill_carry_m3[i] / unit) as u32;
+            // A point with no rice left lets its last fraction of a particle go as a smaller one.
+            let emptied = pan.height_m[i] <= 0.0 && pan.spill_carry_m3[i] > 0.0;
+            while pan.spill_carry_m3[i] >= unit || (emptied && pan.spill_carry_m3[i] > 0.0) {
+                let whole = ((pan.spill_carry_m3[i] / unit) as u32).max(1);
                 let full = self.particles.len() >= capacity;
                 let wanted = 1
                     + (rng::uniform(seed, stream, (i as u64) << 8 | draw) * max_clump as f64)
@@ -111,8 +113,12 @@ impl FreeFall {
                     break; // hard bound: the carry waits (it is counted as in the air)
                 }
                 draw += 1;
-                let volume = k as f64 * unit;
-                pan.spill_carry_m3[i] -= volume;
+                let volume = (k as f64 * unit).min(pan.spill_carry_m3[i]);
+                pan.spill_carry_m3[i] = if volume >= pan.spill_carry_m3[i] {
+                    0.0
+                } else {
+                    pan.spill_carry_m3[i] - volume
+                };
                 let (x, z) = (pan.lattice.x[i], pan.lattice.z[i]);
                 let over_a = height_a(&pan.container, a, x, z)
                     < height_b(pan.lattice.edge_distance_m[i], tan_theta, k_s);
@@ -123,7 +129,7 @@ impl FreeFall {
                 };
                 let e = pan.container.edges()[edge];
                 let rim = e.closest_point(x, z);
-                let diameter = h_m * libm::cbrt(k as f64);
+                let diameter = h_m * libm::cbrt(volume / unit);
                 let from = Vec3::new(x, pan.height_m[i] + 0.5 * diameter, z);
                 let to = Vec3::new(
                     rim[0] + e.normal[0] * diameter,

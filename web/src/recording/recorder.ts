@@ -6,7 +6,10 @@ export class Recorder {
   private samples: Sample[] = [];
   private t0: number | null = null;
 
-  constructor(private readonly meta: Record<string, unknown> = {}) {}
+  constructor(
+    private readonly meta: Record<string, unknown> = {},
+    private readonly description = 'Recorded in the Chahan web app: the pan poses fed to the model, one per simulation step.',
+  ) {}
 
   push(simTime: number, pose: Pose): void {
     if (this.t0 === null) this.t0 = simTime;
@@ -22,7 +25,10 @@ export class Recorder {
   }
 
   recording(): Recording {
-    return { header: newHeader({ source: 'chahan-web', created: new Date().toISOString(), ...this.meta }), samples: this.samples };
+    return {
+      header: newHeader({ description: this.description, ...this.meta, source: 'chahan-web', created: new Date().toISOString() }),
+      samples: this.samples,
+    };
   }
 
   text(): string {

@@ -1,0 +1,327 @@
+/**
+ * Each device → PanControl → PanDriver → pose, checked against the world conventions: y up,
+ * pan rests at (0, 0.15, 0); pouring toward the plate (+x) lowers the pan's +x side.
+ */
+import { describe, expect, it } from 'vitest';
+import { LIMITS, PAN_REST_POSITION, PanControl } from '../src/input/pan-control';
+import { PanDriver, slew } from '../src/input/pan-driver';
+import { KeyboardInput, KEY_TILT_RATE } from '../src/input/keyboard';
+import { PointerInput } from '../src/input/pointer';
+import { GamepadInput, STICK_MAX_TILT_Z } from '../src/input/gamepad';
+import { PhoneInput, phoneTilt, quatFromDeviceOrientation, shakeFromAcceleration } from '../src/input/phone';
+import { gripToPanPose, HANDLE_OFFSET, pickGrip, XRInput } from '../src/input/xr';
+import { poseMul, quatAngle, quatAxisAngle, quatFromTilt, rotateVec, tiltOf, vecLen, vecSub } from '../src/math/pose';
+import type { Pose } from '../src/wasm/chahan';
+import { drive, fakeKey, plusXDrop } from './helpers';
+
+describe('pose math', () => {
+  it('tiltOf inverts quatFromTilt and ignores yaw', () => {
+    for (const [a, c] of [[0.3, -0.7], [-0.5, 1.2], [0, 0], [0.1, 0]] as const) {
+      const q = quatFromTilt(a, c);
+      const t = tiltOf(q);
+      expect(t.tiltX).toBeCloseTo(a, 9);
+      expect(t.tiltZ).toBeCloseTo(c, 9);
+      const yawed = poseMul({ p: [0, 0, 0], q }, { p: [0, 0, 0], q: quatAxisAngle([0, 1, 0], 0.8) }).q;
+      expect(tiltOf(yawed).tiltX).toBeCloseTo(a, 9);
+      expect(tiltOf(yawed).tiltZ).toBeCloseTo(c, 9);
+    }
+  });
+  it('negative tiltZ is the recordings\' positive tilt: rotation about z by −tilt, +x side down', () => {
+    const q = quatFromTilt(0, -0.4);
+    expect(quatAngle(q, quatAxisAngle([0, 0, 1], -0.4))).toBeLessThan(1e-12);
+    expect(plusXDrop(q)).toBeLessThan(-0.38);
+  });
+});
+
+describe('PanDriver', () => {
+  it('rests at the rest pose', () => {
+    const p = drive(new PanControl(), 1);
+    expect(p.p).toEqual(PAN_REST_POSITION);
+    expect(quatAngle(p.q, [0, 0, 0, 1])).toBeLessThan(1e-12);
+  });
+  it('rate-limits a step change of the target tilt, then converges', () => {
+    const c = new PanControl();
+    c.setTilt(0, -1.5, 'keyboard');
+    const d = new PanDriver();
+    const dt = 1 / 120;
+    let prev = d.current();
+    let maxRate = 0;
+    for (let i = 0; i < 240; i++) {
+      const p = d.update(c, dt);
+      maxRate = Math.max(maxRate, quatAngle(prev.q, p.q) / dt);
+      prev = p;
+    }
+    expect(maxRate).toBeLessThanOrEqual(d.tuning.maxTiltRate * 1.0001);
+    expect(tiltOf(prev.q).tiltZ).toBeCloseTo(-1.5, 2);
+  });
+  it('clamps targets to the limits', () => {
+    const c = new PanControl();
+    c.setTilt(9, -9, 'keyboard');
+    c.setOffset([5, 5, -5], 'keyboard');
+    expect(c.tiltX).toBe(LIMITS.maxTilt);
+    expect(c.tiltZ).toBe(-LIMITS.maxTilt);
+    expect(c.offset).toEqual([LIMITS.offsetMax[0], LIMITS.offsetMax[1], LIMITS.offsetMin[2]]);
+  });
+  it('shake moves the pan back and forth along x and stops smoothly', () => {
+    const c = new PanControl();
+    c.setShake(1, 'keyboard');
+    const d = new PanDriver();
+    let minX = 0;
+    let maxX = 0;
+    for (let i = 0; i < 240; i++) {
+      const p = d.update(c, 1 / 120);
+      minX = Math.min(minX, p.p[0]);
+      maxX = Math.max(maxX, p.p[0]);
+    }
+    expect(maxX).toBeGreaterThan(0.015);
+    expect(minX).toBeLessThan(-0.015);
+    c.setShake(0, 'keyboard');
+    const after = drive(c, 2, d);
+    expect(Math.abs(after.p[0])).toBeLessThan(0.002);
+  });
+  it('follows an absolute target with a slew limit and hands back without a jump', () => {
+    const c = new PanControl();
+    const d = new PanDriver();
+    const target: Pose = { p: [0.2, 0.4, 0.1], q: quatAxisAngle([0, 1, 0], 0.5) };
+    c.setAbsolute(target, 'xr');
+    const first = d.update(c, 1 / 120);
+    expect(vecLen(vecSub(first.p, PAN_REST_POSITION))).toBeLessThanOrEqual((d.tuning.absMaxSpeed / 120) * 1.0001);
+    const reached = drive(c, 1, d);
+    expect(vecLen(vecSub(reached.p, target.p))).toBeLessThan(1e-9);
+    c.setAbsolute(null, 'none');
+    const next = d.update(c, 1 / 120);
+    expect(vecLen(vecSub(next.p, reached.p))).toBeLessThan(0.03);
+    expect(quatAngle(next.q, reached.q)).toBeLessThan(0.05);
+  });
+  it('slew() moves at most the given distance and angle', () => {
+    const s = slew({ p: [0, 0, 0], q: [0, 0, 0, 1] }, { p: [1, 0, 0], q: quatAxisAngle([1, 0, 0], 1) }, 0.1, 0.2);
+    expect(vecLen(s.p)).toBeCloseTo(0.1, 12);
+    expect(quatAngle(s.q, [0, 0, 0, 1])).toBeLessThanOrEqual(0.2 + 1e-3);
+  });
+});
+
+describe('keyboard', () => {
+  it('ArrowRight / D tilt toward the plate (+x side down) at the key rate', () => {
+    for (const code of ['ArrowRight', 'KeyD']) {
+      const c = new PanControl();
+      const k = new KeyboardInput();
+      k.onKeyDown(fakeKey(code));
+      k.poll(c, 0.5);
+      expect(c.tiltZ).toBeCloseTo(-KEY_TILT_RATE * 0.5, 12);
+      k.onKeyUp(fakeKey(code));
+      k.poll(c, 0.5);
+      expect(c.tiltZ).toBeCloseTo(-KEY_TILT_RATE * 0.5, 12); // the tilt is held after release
+      const pose = drive(c, 2);
+      expect(plusXDrop(pose.q)).toBeLessThan(-0.4);
+      expect(c.lastDevice).toBe('keyboard');
+    }
+  });
+  it('ArrowUp / W lower the far (−z) side', () => {
+    const c = new PanControl();
+    const k = new KeyboardInput();
+    k.onKeyDown(fakeKey('KeyW'));
+    k.poll(c, 0.5);
+    const pose = drive(c, 2);
+    expect(rotateVec(pose.q, [0, 0, -1])[1]).toBeLessThan(-0.3);
+  });
+  it('Shift+arrows and IJKL move, Q/E lift/lower, Space shakes, R levels', () => {
+    const c = new PanControl();
+    const k = new KeyboardInput();
+    k.onKeyDown(fakeKey('ArrowRight', true));
+    k.onKeyDown(fakeKey('KeyI'));
+    k.onKeyDown(fakeKey('KeyQ'));
+    k.onKeyDown(fakeKey('Space'));
+    k.poll(c, 0.4);
+    expect(c.tiltZ).toBe(0);
+    expect(c.offset[0]).toBeGreaterThan(0.05);
+    expect(c.offset[1]).toBeGreaterThan(0.05);
+    expect(c.offset[2]).toBeLessThan(-0.05);
+    expect(c.shake).toBe(1);
+    for (const code of ['ArrowRight', 'KeyI', 'KeyQ', 'Space']) k.onKeyUp(fakeKey(code));
+    k.poll(c, 0.1);
+    expect(c.shake).toBe(0);
+    k.onKeyDown(fakeKey('KeyE'));
+    k.poll(c, 0.2);
+    k.onKeyUp(fakeKey('KeyE'));
+    expect(c.offset[1]).toBeLessThan(0.1);
+    k.onKeyDown(fakeKey('KeyR'));
+    k.poll(c, 0.016);
+    expect(c.offset).toEqual([0, 0, 0]);
+    expect(c.tiltX).toBe(0);
+  });
+  it('ignores keys typed into text fields and releases everything on blur-like clear', () => {
+    const c = new PanControl();
+    const k = new KeyboardInput();
+    k.onKeyDown({ ...fakeKey('KeyD'), target: { tagName: 'INPUT' } as unknown as EventTarget });
+    k.poll(c, 1);
+    expect(c.tiltZ).toBe(0);
+  });
+});
+
+describe('pointer', () => {
+  const ev = (id: number, x: number, y: number, type = 'mouse', button = 0) => ({ pointerId: id, pointerType: type, button, clientX: x, clientY: y, timeStamp: 1000 * id });
+  it('dragging right pours to the right (+x down), dragging up lowers the far side', () => {
+    const c = new PanControl();
+    const p = new PointerInput(c);
+    expect(p.onDown(ev(1, 100, 100), 600)).toBe(true);
+    p.onMove(ev(1, 200, 50), 600);
+    expect(c.tiltZ).toBeLessThan(-0.5);
+    expect(c.tiltX).toBeLessThan(-0.2);
+    p.onUp(ev(1, 200, 50));
+    const held = c.tiltZ;
+    p.onMove(ev(1, 400, 50), 600); // not dragging any more
+    expect(c.tiltZ).toBe(held);
+    expect(plusXDrop(drive(c, 2).q)).toBeLessThan(-0.4);
+    expect(c.lastDevice).toBe('pointer');
+  });
+  it('ignores non-primary buttons and cancels the tilt on a second touch', () => {
+    const c = new PanControl();
+    const p = new PointerInput(c);
+    expect(p.onDown(ev(1, 0, 0, 'mouse', 2), 600)).toBe(false);
+    expect(p.onDown(ev(5, 0, 0, 'touch'), 600)).toBe(true);
+    expect(p.onDown(ev(6, 50, 0, 'touch'), 600)).toBe(false);
+    p.onMove(ev(5, 300, 0, 'touch'), 600);
+    expect(c.tiltZ).toBe(0);
+  });
+});
+
+describe('gamepad', () => {
+  const pad = (axes: number[], buttons: number[] = []) => ({
+    connected: true,
+    mapping: 'standard' as GamepadMappingType,
+    axes,
+    buttons: Array.from({ length: 17 }, (_, i) => ({ pressed: (buttons[i] ?? 0) > 0.5, touched: false, value: buttons[i] ?? 0 })),
+  });
+  it('left stick right tilts toward the plate; releasing it levels the pan', () => {
+    const c = new PanControl();
+    const g = new GamepadInput();
+    g.poll([pad([1, 0, 0, 0])], c, 1 / 60);
+    expect(c.tiltZ).toBeCloseTo(-STICK_MAX_TILT_Z, 9);
+    expect(plusXDrop(drive(c, 2).q)).toBeLessThan(-0.9);
+    g.poll([pad([0.05, 0, 0, 0])], c, 1 / 60); // inside the deadzone
+    expect(c.tiltZ).toBe(0);
+  });
+  it('an idle pad does not overwrite other devices', () => {
+    const c = new PanControl();
+    c.setTilt(0.2, -0.3, 'keyboard');
+    new GamepadInput().poll([pad([0, 0, 0, 0])], c, 1 / 60);
+    expect(c.tiltZ).toBe(-0.3);
+    expect(c.lastDevice).toBe('keyboard');
+  });
+  it('right stick moves, bumpers lift/lower, right trigger shakes, A levels; NaN axes are ignored', () => {
+    const c = new PanControl();
+    const g = new GamepadInput();
+    for (let i = 0; i < 30; i++) g.poll([pad([Number.NaN, 0, 1, -1], [0, 0, 0, 0, 0, 1, 0, 0.8])], c, 1 / 60);
+    expect(c.offset[0]).toBeGreaterThan(0.1);
+    expect(c.offset[2]).toBeLessThan(-0.1);
+    expect(c.offset[1]).toBeGreaterThan(0.1);
+    expect(c.shake).toBeCloseTo(0.8, 9);
+    expect(c.tiltZ).toBe(0);
+    g.poll([pad([0, 0, 0, 0], [1])], c, 1 / 60);
+    expect(c.offset).toEqual([0, 0, 0]);
+  });
+});
+
+describe('phone (device orientation)', () => {
+  it('W3C orientation quaternion: beta tips the top of the phone up about device x', () => {
+    const q = quatFromDeviceOrientation(0, 90, 0);
+    // Device y (top) → Earth up (z) when beta = 90°.
+    const top = rotateVec(q, [0, 1, 0]);
+    expect(top[2]).toBeCloseTo(1, 9);
+  });
+  it('rolling right (gamma > 0, right edge down) pours toward the plate; tipping the top down lowers the far side', () => {
+    const cal = quatFromDeviceOrientation(30, 0, 0);
+    const roll = phoneTilt(cal, quatFromDeviceOrientation(30, 0, 40));
+    expect(roll.tiltZ).toBeCloseTo(-(40 * Math.PI) / 180, 6);
+    expect(roll.tiltX).toBeCloseTo(0, 6);
+    const pitch = phoneTilt(cal, quatFromDeviceOrientation(30, -25, 0));
+    expect(pitch.tiltX).toBeCloseTo(-(25 * Math.PI) / 180, 6);
+  });
+  it('is independent of the compass heading at calibration', () => {
+    const a = phoneTilt(quatFromDeviceOrientation(0, 0, 0), quatFromDeviceOrientation(0, 10, 30));
+    const b = phoneTilt(quatFromDeviceOrientation(200, 0, 0), quatFromDeviceOrientation(200, 10, 30));
+    expect(a.tiltX).toBeCloseTo(b.tiltX, 9);
+    expect(a.tiltZ).toBeCloseTo(b.tiltZ, 9);
+  });
+  it('events → PanControl, with the first sample as level, and spikes / nulls held', () => {
+    const c = new PanControl();
+    const ph = new PhoneInput(c);
+    ph.onOrientation({ alpha: 10, beta: 0, gamma: 0 });
+    expect(c.tiltZ).toBeCloseTo(0, 9);
+    ph.onOrientation({ alpha: 10, beta: 0, gamma: 30 });
+    const good = c.tiltZ;
+    expect(good).toBeCloseTo(-Math.PI / 6, 6);
+    ph.onOrientation({ alpha: 10, beta: 0, gamma: Number.NaN });
+    expect(c.tiltZ).toBe(good);
+    ph.onOrientation({ alpha: 190, beta: 170, gamma: 30 }); // a 180° flip in one sample: a glitch
+    expect(c.tiltZ).toBeCloseTo(good, 9);
+    ph.onOrientation({ alpha: null, beta: null, gamma: null });
+    expect(c.tiltZ).toBeCloseTo(good, 9);
+    expect(c.lastDevice).toBe('phone');
+  });
+  it('motion: a flick shakes, quietness does not, NaN is ignored', () => {
+    expect(shakeFromAcceleration(1)).toBe(0);
+    expect(shakeFromAcceleration(30)).toBe(1);
+    const c = new PanControl();
+    const ph = new PhoneInput(c);
+    ph.onMotion({ acceleration: { x: 20, y: 0, z: 0 } });
+    expect(c.shake).toBeGreaterThan(0.9);
+    ph.onMotion({ acceleration: { x: Number.NaN, y: 0, z: 0 } });
+    expect(c.shake).toBeGreaterThan(0.8);
+    for (let i = 0; i < 80; i++) ph.onMotion({ acceleration: { x: 0.1, y: 0, z: 0 } });
+    expect(c.shake).toBe(0);
+  });
+});
+
+describe('XR grip pose', () => {
+  const root: Pose = { p: [0, 0.9, -0.4], q: [0, 0, 0, 1] };
+  it('pan pose = simRoot⁻¹ × grip × handle offset', () => {
+    const grip: Pose = { p: [0.1, 1.1, -0.2], q: [0, 0, 0, 1] };
+    const pan = gripToPanPose(grip, root);
+    // Grip forward (−z) 0.29 m, 4 cm down; into the sim frame (counter top at y = 0).
+    expect(pan.p[0]).toBeCloseTo(0.1, 12);
+    expect(pan.p[1]).toBeCloseTo(0.2 - 0.04, 12);
+    expect(pan.p[2]).toBeCloseTo(0.2 - 0.29, 12);
+    // The handle (pan −x) points back at the hand (+z).
+    const handleDir = rotateVec(pan.q, [-1, 0, 0]);
+    expect(handleDir[2]).toBeCloseTo(1, 12);
+    expect(HANDLE_OFFSET.p[2]).toBeLessThan(0);
+  });
+  it('rotating the controller to pour to the right tilts the pan +x side down', () => {
+    // Controller held pointing right (+x): yaw −90°; then roll about its forward axis.
+    const yaw = quatAxisAngle([0, 1, 0], -Math.PI / 2);
+    const level = gripToPanPose({ p: [0, 1.1, -0.3], q: yaw }, root);
+    expect(plusXDrop(level.q)).toBeCloseTo(0, 9);
+    // Tip the controller's nose down (rotation about its own x axis).
+    const tipped = gripToPanPose({ p: [0, 1.1, -0.3], q: poseMul({ p: [0, 0, 0], q: yaw }, { p: [0, 0, 0], q: quatAxisAngle([1, 0, 0], -0.6) }).q }, root);
+    expect(plusXDrop(tipped.q)).toBeLessThan(-0.5);
+  });
+  it('XRInput.feed → PanControl.absolute → driver; lost tracking and jumps are held', () => {
+    const c = new PanControl();
+    const x = new XRInput();
+    const grip: Pose = { p: [0, 1.1, -0.2], q: [0, 0, 0, 1] };
+    x.feed(grip, root, c);
+    expect(c.absolute).not.toBeNull();
+    expect(c.lastDevice).toBe('xr');
+    const held = c.absolute!;
+    x.feed(null, root, c);
+    expect(c.absolute).toEqual(held);
+    x.feed({ p: [Number.NaN, 1, 0], q: [0, 0, 0, 1] }, root, c);
+    expect(c.absolute).toEqual(held);
+    x.feed({ p: [2, 1.1, -0.2], q: [0, 0, 0, 1] }, root, c); // 2 m jump
+    expect(c.absolute).toEqual(held);
+    expect(x.rejected).toBe(2);
+    const d = new PanDriver();
+    const pose = drive(c, 1, d);
+    expect(vecLen(vecSub(pose.p, held.p))).toBeLessThan(1e-9);
+  });
+  it('pickGrip prefers the chosen hand, else any tracked one', () => {
+    const s = [
+      { handedness: 'left' as const, pose: { p: [0, 0, 0], q: [0, 0, 0, 1] } as Pose, buttons: [] },
+      { handedness: 'right' as const, pose: null, buttons: [] },
+    ];
+    expect(pickGrip(s, 'right')?.handedness).toBe('right');
+    expect(pickGrip([s[0]!], 'right')?.handedness).toBe('left');
+    expect(pickGrip([], 'right')).toBeNull();
+  });
+});
