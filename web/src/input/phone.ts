@@ -109,7 +109,7 @@ export class PhoneInput {
   }
 
   onOrientation(e: OrientationLike): void {
-    if (e.alpha === null || e.beta === null || e.gamma === null) return;
+    if (e.alpha === null || e.beta === null || e.gamma === null) return; // no sensor (yet)
     const q = quatFromDeviceOrientation(e.alpha, e.beta, e.gamma, this.screenAngle());
     // Orientation-only stream through the same glitch rule as poses (rotation > 90° = spike).
     const sample: Pose = { p: [0, 0, 0], q };

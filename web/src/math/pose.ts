@@ -31,8 +31,10 @@ export function quatConj(q: Quat): Quat {
   return [-q[0], -q[1], -q[2], q[3]];
 }
 
+/** Unit quaternion; a zero one becomes identity, a NaN one stays NaN (so filters can reject it). */
 export function quatNormalize(q: Quat): Quat {
   const l = Math.hypot(q[0], q[1], q[2], q[3]);
+  if (!Number.isFinite(l)) return [Number.NaN, Number.NaN, Number.NaN, Number.NaN];
   if (!(l > 1e-12)) return [...IDENTITY_Q];
   return [q[0] / l, q[1] / l, q[2] / l, q[3] / l];
 }

@@ -143,10 +143,18 @@ export function serialiseRecording(rec: Recording): string {
   Object.assign(head, extra);
   const out = [JSON.stringify(head)];
   for (const s of rec.samples) {
-    // JSON.stringify writes the shortest decimal that parses back to the same double.
-    out.push(JSON.stringify({ t: s.t, p: s.p, q: s.q }));
+    out.push(`{"t":${num(s.t)},"p":[${s.p.map(num).join(',')}],"q":[${s.q.map(num).join(',')}]}`);
   }
   return out.join('\n') + '\n';
+}
+
+/**
+ * Shortest decimal that parses back to the same double (what JSON.stringify writes), except
+ * that −0 stays "-0" as in the CLI's output, so a round trip is bit exact.
+ */
+function num(v: number): string {
+  if (!Number.isFinite(v)) throw new Error(`cannot write the non-finite number ${v} into a recording`);
+  return Object.is(v, -0) ? '-0' : JSON.stringify(v);
 }
 
 export function newHeader(extra: Record<string, unknown> = {}): RecordingHeader {

@@ -1,0 +1,219 @@
+//! The lattice model step (thesis 2.1–2.17, model.md §3 and §7.1): under a steady in-plane
+//! force the group's centroid moves along the force (2.2–2.5, 2.13–2.15), the rice piles
+//! against the wall it is pushed into, the motion stops once the wall takes the whole push
+//! (2.6–2.11: `a → 0`), nothing slides below static friction (2.12), and the volume
+//! correction keeps the volume (2.16, 2.17).
+//!
+//! Default scene: round pan Ø0.325 m, wall 0.064 m, ring lattice n = 10 (331 points), 0.8 L
+//! of rice spread evenly (9.6 mm deep, wall to wall), θ = 35°, μ_s = 0.36 (atan μ_s = 19.8°),
+//! μ_k = 0.30. Tilts ramp smoothly over 1 s.
+
+mod common;
+
+use chahan::{Model, SimConfig, Simulation};
+use common::*;
+
+const HZ: f64 = 120.0;
+/// Points this close to the wall count as "near the wall", m.
+const NEAR_WALL_M: f64 = 0.03;
+
+fn sim(model: Model) -> Simulation {
+    Simulation::new(SimConfig {
+        model,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+fn radius(sim: &Simulation) -> f64 {
+    sim.config().container.inradius_m()
+}
+
+/// Ramps the tilt 0 → `deg` over 1 s and holds it; `each(sim, t)` after every step.
+fn tilt_and_hold(
+    sim: &mut Simulation,
+    deg: f64,
+    duration_s: f64,
+    each: impl FnMut(&Simulation, f64),
+) {
+    run_tilt(sim, HZ, duration_s, |t| deg * smoothstep(t), each);
+}
+
+/// 2.2–2.5, 2.13–2.17: a tilt of 30° (past atan μ_s = 19.8°) moves the centroid along the
+/// force (+x, never back, never sideways), and the rice piles up against the +x wall while the
+/// −x side empties.
+#[test]
+fn steady_tilt_moves_the_centroid_downhill_and_piles_rice_against_the_low_wall() {
+    let mut s = sim(Model::Thesis);
+    let r = radius(&s);
+    let f0 = s.pan().height_m[0];
+    let mut prev = centroid(&s);
+    let mut worst_back = 0.0f64;
+    let mut worst_side = 0.0f64;
+    tilt_and_hold(&mut s, 30.0, 4.0, |s, _| {
+        let c = centroid(s);
+        worst_back = worst_back.max(prev[0] - c[0]);
+        worst_side = worst_side.max(c[1].abs());
+        prev = c;
+    });
+    let c = centroid(&s);
+    let near_low = mean_height_where(&s, |x, _| x > r - NEAR_WALL_M);
+    let near_high = mean_height_where(&s, |x, _| x < -(r - NEAR_WALL_M));
+    println!(
+        "30°: centroid x {:.4} m; mean height near +x wall {:.4} m, near −x wall {:.4} m (initial {:.4} m)",
+        c[0], near_low, near_high, f0
+    );
+    assert!(c[0] > 0.02, "centroid moved only {:.4} m along +x", c[0]);
+    assert!(worst_back < 1e-9, "centroid moved back against the force by {worst_back} m");
+    assert!(worst_side < 1e-6, "centroid moved sideways by {worst_side} m");
+    assert!(near_low > 1.5 * f0, "no pile at the +x wall: {near_low} vs {f0}");
+    assert!(near_high < 0.5 * f0, "the −x side did not empty: {near_high} vs {f0}");
+}
+
+/// 2.9–2.11: once the rice rests against the wall the wall takes the whole push (`a = 0`):
+/// within a few seconds of reaching the tilt, the slide speed and the centroid shift fall to
+/// zero, the step that stops it reports `wall_share` = 1, and it stays stopped.
+#[test]
+fn motion_stops_once_the_rice_rests_against_the_wall() {
+    let mut s = sim(Model::Thesis);
+    let mut stopped_at: Option<f64> = None;
+    let mut share_at_stop = 0.0;
+    let mut moving_after_stop = Vec::new();
+    let mut was_moving = false;
+    tilt_and_hold(&mut s, 30.0, 5.0, |s, t| {
+        let st = s.stats();
+        let moving = st.slide_speed_m_s > 0.0 || st.centroid_shift_m.abs() > 0.0;
+        if was_moving && !moving && stopped_at.is_none() {
+            stopped_at = Some(t);
+            share_at_stop = st.wall_share;
+        } else if stopped_at.is_some() && moving {
+            moving_after_stop.push((t, st.slide_speed_m_s, st.centroid_shift_m));
+        }
+        was_moving |= moving;
+    });
+    let t = stopped_at.expect("the rice never stopped sliding");
+    println!("30°: slide stopped at t = {t:.3} s (tilt reached at 1 s), wall_share {share_at_stop}");
+    assert!(t < 4.0, "still sliding {:.2} s after the tilt was reached", t - 1.0);
+    assert_eq!(share_at_stop, 1.0, "the stopping step must report the wall took everything");
+    assert!(
+        moving_after_stop.is_empty(),
+        "moved again after stopping: {:?}",
+        &moving_after_stop[..moving_after_stop.len().min(5)]
+    );
+}
+
+/// `StepStats::wall_share` is documented as "0 free, 1 at rest on the wall": while the rice
+/// keeps resting against the wall under the same force it should read 1 on every step.
+#[test]
+#[ignore = "model defect: while the group rests against the wall under an unchanged force, \
+            sliding_surface returns early and StepStats::wall_share reads 0 ('free') instead of 1"]
+fn wall_share_stays_one_while_the_rice_rests_on_the_wall() {
+    let mut s = sim(Model::Thesis);
+    let mut shares = Vec::new();
+    tilt_and_hold(&mut s, 30.0, 5.0, |s, t| {
+        if t > 4.0 {
+            shares.push(s.stats().wall_share);
+        }
+    });
+    let off = shares.iter().filter(|&&w| w != 1.0).count();
+    assert_eq!(
+        off,
+        0,
+        "{off} of {} held steps report wall_share ≠ 1 (first {:?})",
+        shares.len(),
+        shares.first()
+    );
+}
+
+/// §7.1 and 2.6–2.11: with rice touching the wall all round, the printed 2.6 (contact
+/// centroid ≈ pan centre, full |V_s| in an arbitrary direction) refuses the push and the rice
+/// barely moves, while the thesis model (only the pressed contact counts) slides it.
+#[test]
+fn full_pan_slides_in_the_thesis_model_but_barely_as_printed() {
+    let shift = |model| {
+        let mut s = sim(model);
+        assert!(
+            s.pan().height_m.iter().all(|&f| f > 0.0),
+            "the serving must cover the floor wall to wall"
+        );
+        tilt_and_hold(&mut s, 30.0, 4.0, |_, _| {});
+        centroid(&s)[0]
+    };
+    let thesis = shift(Model::Thesis);
+    let strict = shift(Model::ThesisStrict);
+    println!("full pan at 30°: centroid shift thesis {thesis:.4} m, thesis-strict {strict:.4} m");
+    assert!(thesis > 0.01, "thesis model moved it only {thesis} m");
+    assert!(strict.abs() < 0.003, "printed model moved it {strict} m");
+    assert!(thesis > 10.0 * strict.abs());
+}
+
+/// 2.11 with `a = 0`: rice resting against the low wall stays where it is while the tilt is
+/// held (no creep, no change of shape).
+#[test]
+fn rice_resting_against_the_low_wall_stays_put_while_held() {
+    let mut s = sim(Model::Thesis);
+    tilt_and_hold(&mut s, 30.0, 3.0, |_, _| {});
+    let c0 = centroid(&s);
+    let h0 = s.pan().height_m.clone();
+    let mut worst = 0.0f64;
+    run_tilt(&mut s, HZ, 5.0, |_| 30.0, |s, _| {
+        let c = centroid(s);
+        worst = worst.max((c[0] - c0[0]).abs()).max((c[1] - c0[1]).abs());
+    });
+    let dh = s
+        .pan()
+        .height_m
+        .iter()
+        .zip(&h0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("held 5 s at 30°: centroid drift {worst:e} m, largest height change {dh:e} m");
+    assert!(worst < 1e-9, "centroid drifted {worst} m while held");
+    assert!(dh < 1e-9, "heights changed by {dh} m while held");
+}
+
+/// 2.12: below static friction (`F < F'_s`: a 15° tilt, under atan 0.36 = 19.8°) the
+/// deformation surface has no height and nothing moves.
+#[test]
+fn below_static_friction_nothing_slides() {
+    let mut s = sim(Model::Thesis);
+    let h0 = s.pan().height_m.clone();
+    let mut moved = 0.0f64;
+    tilt_and_hold(&mut s, 15.0, 3.0, |s, _| {
+        moved = moved.max(s.stats().slide_speed_m_s).max(s.stats().centroid_shift_m.abs());
+    });
+    assert_eq!(moved, 0.0, "rice slid below static friction");
+    assert_eq!(s.pan().height_m, h0, "heights changed below static friction");
+}
+
+/// 2.16, 2.17: the volume correction keeps the volume. Through a wall-to-wall slide
+/// (±25°, nothing spills) in every model, the pan holds the initial volume to 1e-9 relative
+/// at every step, and the books close (pan + air + landed = initial) to 1e-9.
+#[test]
+fn lattice_stage_keeps_the_volume_in_every_model() {
+    let keys = [(0.0, 0.0), (1.0, 25.0), (3.0, 25.0), (5.0, -25.0), (7.0, -25.0), (8.0, 0.0)];
+    for model in [Model::Thesis, Model::ThesisStrict, Model::LatticeOnly] {
+        let mut s = sim(model);
+        let mut worst_pan = 0.0f64;
+        let mut worst_closure = 0.0f64;
+        let mut span = [f64::MAX, f64::MIN];
+        run_tilt(&mut s, HZ, 8.0, |t| eased_keys(t, &keys), |s, _| {
+            let v = s.volumes();
+            worst_pan = worst_pan.max((v.pan_m3 / v.initial_m3 - 1.0).abs());
+            worst_closure = worst_closure.max(v.closure_rel_error());
+            let c = centroid(s)[0];
+            span = [span[0].min(c), span[1].max(c)];
+        });
+        println!(
+            "{}: centroid x from {:.4} to {:.4} m, pan volume error {worst_pan:e}, closure {worst_closure:e}",
+            model.name(),
+            span[0],
+            span[1]
+        );
+        assert!(worst_pan <= 1e-9, "{}: pan volume changed by {worst_pan}", model.name());
+        assert!(worst_closure <= 1e-9, "{}: closure {worst_closure}", model.name());
+        if model == Model::Thesis {
+            assert!(span[1] > 0.02 && span[0] < -0.02, "the rice did not cross: {span:?}");
+        }
+    }
+}

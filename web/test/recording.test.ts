@@ -1,0 +1,119 @@
+import { describe, expect, it } from 'vitest';
+import { newHeader, parseRecording, RecordingParseError, serialiseRecording, type Recording } from '../src/recording/format';
+import { RecordingPlayer } from '../src/recording/player';
+import { Recorder } from '../src/recording/recorder';
+import { quatAngle, quatAxisAngle } from '../src/math/pose';
+
+const HEADER = '{"format":"chahan-recording","version":1,"units":{"time":"s","position":"m","orientation":"quaternion xyzw, pan-local to world"},"frame":"world, y up, gravity -y","description":"test","hz":120}';
+
+function awkward(n: number): Recording {
+  // Numbers that do not survive a naive fixed-precision round trip.
+  const samples = Array.from({ length: n }, (_, i) => {
+    const a = (i * Math.PI) / 7e3;
+    const q = quatAxisAngle([0.3, 1, -0.2], a);
+    return { t: i / 120 + 1e-13 * i, p: [Math.sin(i) * 0.1 + 1 / 3, 0.15 + 1e-17 * i, -Math.E * 1e-5] as [number, number, number], q };
+  });
+  return { header: newHeader({ description: 'round trip', hz: 120, extra: { nested: [1, 'x'] } }), samples };
+}
+
+describe('recording format', () => {
+  it('serialise → parse is bit exact and keeps extra header fields', () => {
+    const rec = awkward(500);
+    const back = parseRecording(serialiseRecording(rec));
+    expect(back.samples).toEqual(rec.samples);
+    for (let i = 0; i < rec.samples.length; i++) {
+      expect(Object.is(back.samples[i]!.p[0], rec.samples[i]!.p[0])).toBe(true);
+    }
+    expect(back.header.description).toBe('round trip');
+    expect(back.header.extra).toEqual({ nested: [1, 'x'] });
+    expect(back.warnings).toEqual([]);
+  });
+  it('parse → serialise → parse is stable, header first in the documented key order', () => {
+    const text = `${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\n{"t":0.008333333333333333,"p":[0,0.15,0],"q":[0,0,-0.0043633093,0.9999904807]}\n`;
+    const once = serialiseRecording(parseRecording(text));
+    expect(serialiseRecording(parseRecording(once))).toBe(once);
+    expect(once.split('\n')[0]).toBe(HEADER);
+  });
+  it('accepts CRLF and trailing blank lines', () => {
+    const r = parseRecording(`${HEADER}\r\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\r\n\r\n\n`);
+    expect(r.samples).toHaveLength(1);
+  });
+  it.each([
+    ['', 1, /empty/],
+    ['{"t":0,"p":[0,0,0],"q":[0,0,0,1]}', 1, /no "format"/],
+    [HEADER.replace('"version":1', '"version":2'), 1, /unsupported version/],
+    [HEADER.replace('"m"', '"mm"'), 1, /units/],
+    [HEADER.replace('gravity -y', 'gravity -z'), 1, /frame/],
+    [HEADER.replace('"hz":120', '"hz":0'), 1, /hz/],
+    [HEADER, 2, /no samples/],
+    [`${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\n\n{"t":1,"p":[0,0.15,0],"q":[0,0,0,1]}`, 3, /blank line/],
+    [`${HEADER}\n{"t":0,"p":[0,0.15],"q":[0,0,0,1]}`, 2, /"p"/],
+    [`${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,"1"]}`, 2, /"q"/],
+    [`${HEADER}\n{"time":0,"p":[0,0.15,0],"q":[0,0,0,1]}`, 2, /"t"/],
+    [`${HEADER}\n{"t":-1,"p":[0,0.15,0],"q":[0,0,0,1]}`, 2, /negative/],
+    [`${HEADER}\n{"t":1,"p":[0,0.15,0],"q":[0,0,0,1]}\n{"t":1,"p":[0,0.15,0],"q":[0,0,0,1]}`, 3, /does not increase/],
+    [`${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]`, 2, /JSON/],
+    [`${HEADER}\n[1,2]`, 2, /object/],
+  ])('rejects malformed input %#, naming line %i', (text, line, msg) => {
+    let err: unknown;
+    try {
+      parseRecording(text);
+    } catch (e) {
+      err = e;
+    }
+    expect(err).toBeInstanceOf(RecordingParseError);
+    expect((err as RecordingParseError).line).toBe(line);
+    expect((err as Error).message).toMatch(msg);
+  });
+  it('warns about (but keeps) jumps and non-unit quaternions; the player filters them', () => {
+    const text = [
+      HEADER,
+      '{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}',
+      '{"t":0.1,"p":[0,0.15,0],"q":[0,0,0,1]}',
+      '{"t":0.2,"p":[2,0.15,0],"q":[0,0,0,1]}',
+      '{"t":0.3,"p":[0,0.15,0],"q":[0,0,0,1.5]}',
+      '{"t":0.4,"p":[0,0.15,0],"q":[0,0,0,1]}',
+    ].join('\n');
+    const r = parseRecording(text);
+    expect(r.warnings.length).toBe(3); // jump out, jump back, non-unit
+    const player = new RecordingPlayer(r);
+    for (let t = 0; t <= 0.4; t += 1 / 120) {
+      const p = player.sample(t)!;
+      expect(p.p[0]).toBeLessThan(0.5 + 1e-9);
+      expect(Math.hypot(...p.q)).toBeCloseTo(1, 9);
+    }
+  });
+});
+
+describe('RecordingPlayer', () => {
+  it('interpolates position linearly and orientation by nlerp, clamping at the ends', () => {
+    const q1 = quatAxisAngle([0, 0, 1], -0.4);
+    const rec: Recording = {
+      header: newHeader(),
+      samples: [
+        { t: 1, p: [0, 0.1, 0], q: [0, 0, 0, 1] },
+        { t: 2, p: [0.2, 0.1, 0], q: q1 },
+      ],
+    };
+    const pl = new RecordingPlayer(rec);
+    expect(pl.duration).toBe(1);
+    expect(pl.sample(0.5)!.p[0]).toBeCloseTo(0.1, 12);
+    expect(quatAngle(pl.sample(0.5)!.q, quatAxisAngle([0, 0, 1], -0.2))).toBeLessThan(1e-9);
+    expect(pl.sample(5)!.p[0]).toBeCloseTo(0.2, 12);
+    expect(pl.done(1)).toBe(true);
+    expect(pl.sample(0)!.p[0]).toBe(0); // rewinding works
+  });
+});
+
+describe('Recorder', () => {
+  it('writes a CLI-compatible recording starting at t = 0', () => {
+    const r = new Recorder({ hz: 120 });
+    for (let i = 0; i < 10; i++) r.push(5 + i / 120, { p: [i * 0.001, 0.15, 0], q: quatAxisAngle([0, 0, 1], -i * 0.01) });
+    const parsed = parseRecording(r.text());
+    expect(parsed.samples[0]!.t).toBe(0);
+    expect(parsed.samples).toHaveLength(10);
+    expect(parsed.samples[9]!.t).toBeCloseTo(9 / 120, 6);
+    expect(parsed.header.hz).toBe(120);
+    expect(parsed.header.source).toBe('chahan-web');
+  });
+});
