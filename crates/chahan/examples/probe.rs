@@ -75,10 +75,29 @@ fn main() {
             }
         }
         _ => {
-            // slide: tilt 30 deg and watch centroid
-            for i in 0..(4.0 * hz) as usize {
-                sim.step(dt, tilt_pose(30.0)).unwrap();
-                if i % (hz as usize / 4) == 0 {
+            // slide: +25 then -25
+            let mut sim = Simulation::new(SimConfig {
+                volume_m3: 0.0004,
+                ..SimConfig::default()
+            })
+            .unwrap();
+            for i in 0..(7.0 * hz) as usize {
+                let t = i as f64 * dt;
+                let ss = |u: f64| {
+                    let u = u.clamp(0.0, 1.0);
+                    u * u * (3.0 - 2.0 * u)
+                };
+                let deg = if t < 1.0 {
+                    25.0 * ss(t)
+                } else if t < 3.0 {
+                    25.0
+                } else if t < 5.0 {
+                    25.0 - 50.0 * ss((t - 3.0) / 2.0)
+                } else {
+                    -25.0
+                };
+                sim.step(dt, tilt_pose(deg)).unwrap();
+                if i % (hz as usize / 8) == 0 {
                     let g = chahan::deformation_surface::moments(
                         &sim.pan().lattice,
                         &sim.pan().height_m,

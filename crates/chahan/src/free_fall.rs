@@ -56,6 +56,9 @@ pub struct Landed {
 #[derive(Clone, Debug, Default)]
 pub struct FreeFall {
     pub particles: Vec<Particle>,
+    /// Each point's carry after the last emission, m³: a carry that did not grow since has
+    /// stopped spilling, and its last fraction of a particle leaves as a smaller one.
+    last_carry_m3: Vec<f64>,
     /// x, y, z (world, m) and diameter (m) per particle.
     pub render: Vec<f32>,
 }
@@ -93,10 +96,13 @@ impl FreeFall {
         let unit = pan.lattice.cell_area_m2 * h_m;
         let tan_theta = libm::tan(repose_angle_rad);
         let k_s = pan.container.wall_height_m();
+        self.last_carry_m3.resize(pan.lattice.len(), 0.0);
         for i in 0..pan.lattice.len() {
             let mut draw = 0u64;
-            // A point with no rice left lets its last fraction of a particle go as a smaller one.
-            let emptied = pan.height_m[i] <= 0.0 && pan.spill_carry_m3[i] > 0.0;
+            // A point that stopped spilling (or has no rice left) lets its last fraction of a
+            // particle go as a smaller one.
+            let stalled = pan.spill_carry_m3[i] == self.last_carry_m3[i];
+            let emptied = (stalled || pan.height_m[i] <= 0.0) && pan.spill_carry_m3[i] > 0.0;
             while pan.spill_carry_m3[i] >= unit || (emptied && pan.spill_carry_m3[i] > 0.0) {
                 let whole = ((pan.spill_carry_m3[i] / unit) as u32).max(1);
                 let full = self.particles.len() >= capacity;
@@ -152,6 +158,7 @@ impl FreeFall {
                     inside_pan: true,
                 });
             }
+            self.last_carry_m3[i] = pan.spill_carry_m3[i];
         }
     }
 

@@ -94,7 +94,7 @@ impl Default for Params {
             reach_m: 0.06,
             wall_gain: 1.0,
             strict_wall_gain: 10.0,
-            pile_fraction: 0.3,
+            pile_fraction: 1.0,
             strict_height_gain: 4.0,
             cylinder_length_m: 0.40,
             plate_fraction: 0.25,

@@ -17,15 +17,29 @@ pub struct CollapseStats {
     pub residual_m: f64,
     /// Volume moved between points, m³.
     pub moved_m3: f64,
+    /// Of that, volume the pile limit sent back from the wall, m³.
+    pub pile_moved_m3: f64,
 }
 
-/// While the group is pushed along `direction` (pan frame, unit), the rice may not pile up
-/// towards the wall ahead more steeply than `slope` (rise of `f` per metre along the push):
-/// the wall has stopped it there.
+/// While the group is pushed along `direction` (pan frame, unit), the push may not pile the
+/// rice up towards the wall ahead more steeply than `slope` (rise of `f` per metre along the
+/// push) — the wall has stopped it there — nor steepen a rise that `before_m` (the heights
+/// before the push) already had.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PileLimit {
+pub struct PileLimit<'a> {
     pub direction: [f64; 2],
     pub slope: f64,
+    pub before_m: &'a [f64],
+}
+
+/// The spill boundary `K` (3.9) as a lip: rice the collapse moves above a point's `K` leaves
+/// over it at once, into `spilled_m3[i]`, so that an avalanche pours out over the rim instead
+/// of first piling up against the wall (model.md §7.4: the spill takes only what stands above
+/// `K` once the slope limit has done its work, within the step).
+pub struct Overflow<'a> {
+    pub boundary_m: &'a [f64],
+    pub spilled_m3: &'a mut [f64],
+    pub cell_area_m2: f64,
 }
 
 /// Relaxes `height_m` so that between neighbours `|e_i − e_j| ≤ tan θ · h_ij`, with
@@ -38,7 +52,8 @@ pub fn collapse(
     repose_angle_rad: f64,
     tolerance_m: f64,
     max_sweeps: u32,
-    pile: Option<PileLimit>,
+    pile: Option<PileLimit<'_>>,
+    mut overflow: Option<Overflow<'_>>,
 ) -> CollapseStats {
     let f_len = force.length();
     let mut stats = CollapseStats::default();
@@ -54,6 +69,7 @@ pub fn collapse(
     for sweep in 0..max_sweeps {
         let mut worst = 0.0f64;
         let mut moved = 0.0;
+        let mut pile_moved = 0.0;
         let forward = sweep % 2 == 0;
         let n = lattice.pairs.len();
         for k in 0..n {
@@ -69,12 +85,14 @@ pub fn collapse(
                 } else {
                     (j, i, -ahead)
                 };
-                let over = height_m[front] - height_m[back] - pl.slope * dist;
+                let had = pl.before_m[front] - pl.before_m[back];
+                let over = height_m[front] - height_m[back] - had.max(pl.slope * dist);
                 if over > tolerance_m * 0.5 {
                     let delta = (0.5 * over).min(height_m[front]);
                     height_m[front] -= delta;
                     height_m[back] += delta;
                     moved += delta;
+                    pile_moved += delta;
                     worst = worst.max(over);
                 }
             }
@@ -102,7 +120,25 @@ pub fn collapse(
             // Moving δ from `from` to `to` changes u by 2δ·sign; find the u' at the limit.
             let u_target =
                 limit_root(a, c, sin2, d2, u, sign).unwrap_or(u + sign * over / (-c).max(0.05));
-            let delta = (0.5 * (u_target - u) * sign).clamp(0.0, height_m[from]);
+            let mut delta = (0.5 * (u_target - u) * sign).clamp(0.0, height_m[from]);
+            if let Some(o) = overflow.as_mut() {
+                let room = (o.boundary_m[to].max(0.0) - height_m[to]).max(0.0);
+                if delta > room {
+                    // `to` fills up to its lip; what still stands too steep above `from` pours
+                    // over it: lower `from` alone (u moves by δ·sign) until the slope is at θ.
+                    height_m[from] -= room;
+                    height_m[to] += room;
+                    moved += room;
+                    let u1 = height_m[j] - height_m[i];
+                    let fallback = u1 + sign * over / (-c).max(0.05);
+                    let target = limit_root(a, c, sin2, d2, u1, sign).unwrap_or(fallback);
+                    let pour = ((target - u1) * sign).clamp(0.0, height_m[from]);
+                    height_m[from] -= pour;
+                    o.spilled_m3[to] += pour * o.cell_area_m2;
+                    moved += pour;
+                    delta = 0.0;
+                }
+            }
             if delta <= 0.0 {
                 continue;
             }
@@ -112,6 +148,7 @@ pub fn collapse(
         }
         stats.sweeps = sweep + 1;
         stats.moved_m3 += moved * lattice.cell_area_m2;
+        stats.pile_moved_m3 += pile_moved * lattice.cell_area_m2;
         stats.residual_m = worst;
         if worst <= tolerance_m {
             break;
@@ -171,7 +208,7 @@ mod tests {
         let theta = 35f64.to_radians();
         let tol = 1e-6;
         for _ in 0..200 {
-            collapse(&l, &mut h, down, theta, tol, 64, None);
+            collapse(&l, &mut h, down, theta, tol, 64, None, None);
         }
         let v1: f64 = h.iter().sum();
         assert!((v1 / v0 - 1.0).abs() < 1e-13);
@@ -195,7 +232,7 @@ mod tests {
             let t: f64 = f64::to_radians(tilt_deg);
             let force = Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0);
             let mut h = vec![0.02; l.len()];
-            let s = collapse(&l, &mut h, force, theta, 1e-7, 200, None);
+            let s = collapse(&l, &mut h, force, theta, 1e-7, 200, None, None);
             assert_eq!(s.moved_m3 > 0.0, moves, "tilt {tilt_deg}°");
             if moves {
                 let xs: f64 = (0..l.len()).map(|i| h[i] * l.x[i]).sum();

@@ -192,6 +192,8 @@ pub struct Simulation {
     /// Force (unit, pan frame) under which the group last came to rest against a wall: it
     /// stays at rest until the force turns or grows by more than [`REST_TOLERANCE_RAD`].
     resting_under: Option<Vec3>,
+    /// Rice the collapse poured over the spill boundary this step, per point, m³.
+    overflow_m3: Vec<f64>,
     free_fall: FreeFall,
     /// Rice the pan's heightfield should hold, m³ (target of the volume correction).
     pan_volume_m3: f64,
@@ -241,6 +243,7 @@ impl Simulation {
             },
         )
         .map_err(ConfigError::Lattice)?;
+        let n_points = lattice.len();
         let mut pan = Heap::new(config.container.clone(), lattice);
         let even = config.volume_m3 / (pan.lattice.cell_area_m2 * pan.lattice.len() as f64);
         pan.height_m.iter_mut().for_each(|f| *f = even);
@@ -266,6 +269,7 @@ impl Simulation {
             slide_velocity_m_s: [0.0; 2],
             sliding: false,
             resting_under: None,
+            overflow_m3: vec![0.0; n_points],
             free_fall: FreeFall::default(),
             pan_volume_m3: initial,
             initial_volume_m3: initial,
@@ -356,29 +360,17 @@ impl Simulation {
                     added,
                     self.pan_volume_m3,
                 );
-                pushed = Some(surface);
+                pushed = Some((surface, added));
             }
         }
-        if self.config.model != Model::ThesisStrict {
-            let pile = pushed.map(|s| repose_collapse::PileLimit {
-                direction: s.direction,
-                slope: self.pile_slope(force),
-            });
-            self.stats.collapse_sweeps = self.collapse_pan(force, pile);
-            if let Some(surface) = pushed {
-                self.stop_at_wall(&group, &surface, force);
-            }
-        }
-
-        // Spill (3.4–3.12) and free fall.
-        if self.config.model == Model::LatticeOnly {
-            lattice_only::gather_thin_layers(&self.pan.lattice, &mut self.pan.height_m);
-        } else {
-            let a = spill_boundary::boundary_a(
-                &self.pan.container,
-                self.spill_force_m_s2,
-                p.repose_angle_rad,
-            );
+        // Spill boundaries (3.4–3.10) before the collapse, which pours over them as over a lip.
+        let spills = self.config.model != Model::LatticeOnly;
+        let a = spill_boundary::boundary_a(
+            &self.pan.container,
+            self.spill_force_m_s2,
+            p.repose_angle_rad,
+        );
+        if spills {
             spill_boundary::spill_boundary(
                 &self.pan.container,
                 &self.pan.lattice,
@@ -386,15 +378,34 @@ impl Simulation {
                 p.repose_angle_rad,
                 &mut self.pan.spill_boundary_m,
             );
+        }
+        if self.config.model != Model::ThesisStrict {
+            let slope = self.pile_slope(force);
+            let pile = pushed.map(|(s, _)| (s.direction, slope));
+            let collapse = self.collapse_pan(force, pile, spills);
+            self.stats.collapse_sweeps = collapse.sweeps;
+            if let Some((surface, added)) = pushed {
+                self.stop_at_wall(&group, &surface, added, &collapse, force, spills);
+            }
+        }
+
+        // Spill (3.11, 3.12) and free fall.
+        if spills {
+            let poured: f64 = self.overflow_m3.iter().sum();
+            for (carry, o) in self.pan.spill_carry_m3.iter_mut().zip(&self.overflow_m3) {
+                *carry += o;
+            }
             let spilled = spill_boundary::spill(
                 &self.pan.lattice,
                 &mut self.pan.height_m,
                 &self.pan.spill_boundary_m,
                 &mut self.pan.spill_carry_m3,
             );
-            self.pan_volume_m3 -= spilled;
-            self.stats.spilled_m3 = spilled;
+            self.pan_volume_m3 -= spilled + poured;
+            self.stats.spilled_m3 = spilled + poured;
             self.free_fall_stage(dt_s, &motion, &a);
+        } else {
+            lattice_only::gather_thin_layers(&self.pan.lattice, &mut self.pan.height_m);
         }
 
         // Landed rice piles at its angle of repose on the plate and the counter.
@@ -500,10 +511,27 @@ impl Simulation {
         Some((surface, b * sm.volume_m2))
     }
 
-    /// Runs the repose collapse on the pan; returns the sweeps it took.
-    fn collapse_pan(&mut self, force: Vec3, pile: Option<repose_collapse::PileLimit>) -> u32 {
+    /// Runs the repose collapse on the pan, pouring over the spill boundary into
+    /// `overflow_m3` when `spills`, with the pile limit (push direction, slope) while pushed.
+    fn collapse_pan(
+        &mut self,
+        force: Vec3,
+        pile: Option<([f64; 2], f64)>,
+        spills: bool,
+    ) -> repose_collapse::CollapseStats {
         let p = &self.config.params;
+        let pile = pile.map(|(direction, slope)| repose_collapse::PileLimit {
+            direction,
+            slope,
+            before_m: &self.pan.previous_height_m,
+        });
         let tol = p.collapse_tolerance_fraction * self.pan.lattice.spacing_m;
+        self.overflow_m3.iter_mut().for_each(|o| *o = 0.0);
+        let overflow = spills.then(|| repose_collapse::Overflow {
+            boundary_m: &self.pan.spill_boundary_m,
+            spilled_m3: &mut self.overflow_m3,
+            cell_area_m2: self.pan.lattice.cell_area_m2,
+        });
         repose_collapse::collapse(
             &self.pan.lattice,
             &mut self.pan.height_m,
@@ -512,8 +540,8 @@ impl Simulation {
             tol,
             p.collapse_max_sweeps,
             pile,
+            overflow,
         )
-        .sweeps
     }
 
     /// The wall's reaction, judged on the whole step: once the push and the collapse together
@@ -524,7 +552,10 @@ impl Simulation {
         &mut self,
         before: &deformation_surface::GroupMoments,
         surface: &Surface,
+        added_m3: f64,
+        collapse: &repose_collapse::CollapseStats,
         force: Vec3,
+        spills: bool,
     ) {
         let after = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
         let d = surface.direction;
@@ -532,13 +563,15 @@ impl Simulation {
             + (after.centroid_m[1] - before.centroid_m[1]) * d[1];
         let wanted = self.stats.centroid_shift_m; // what the surface alone would have moved
         self.stats.centroid_shift_m = shift;
-        if shift > 0.1 * wanted {
+        // The wall holds the group once the pile limit sends back most of what the push brings.
+        let held = collapse.pile_moved_m3 >= 0.5 * added_m3;
+        if shift > 0.1 * wanted && !held {
             return;
         }
         self.pan
             .height_m
             .copy_from_slice(&self.pan.previous_height_m);
-        self.stats.collapse_sweeps += self.collapse_pan(force, None);
+        self.stats.collapse_sweeps += self.collapse_pan(force, None, spills).sweeps;
         self.slide_velocity_m_s = [0.0, 0.0];
         self.sliding = false;
         self.resting_under = Some(force * (1.0 / force.length()));
@@ -549,13 +582,15 @@ impl Simulation {
     }
 
     /// The steepest slope (rise per metre moved) at which a sliding group may pile up against
-    /// a wall: a fraction of the drive left after kinetic friction, and past the angle of
-    /// repose the slope of boundary A, `tan(β − θ)`.
+    /// a wall: a fraction of the drive left after kinetic friction (the drive counted up to
+    /// the angle of repose; past it the collapse, not the push, moves the rice), and past the
+    /// angle of repose the slope of boundary A, `tan(β − θ)`.
     fn pile_slope(&self, force: Vec3) -> f64 {
         let p = &self.config.params;
         let tilt = libm::atan2(libm::hypot(force.x, force.z), -force.y);
         let past_repose = libm::tan((tilt - p.repose_angle_rad).clamp(0.0, 1.4));
-        let drive_left = (libm::tan(tilt.min(1.4)) - p.mu_kinetic).max(0.0) * p.pile_fraction;
+        let drive_left =
+            (libm::tan(tilt.min(p.repose_angle_rad)) - p.mu_kinetic).max(0.0) * p.pile_fraction;
         past_repose.max(drive_left) + PILE_SLACK
     }
 
@@ -651,6 +686,7 @@ impl Simulation {
                     p.repose_angle_rad,
                     tol,
                     p.collapse_max_sweeps,
+                    None,
                     None,
                 );
                 heap.disturbed = c.residual_m > tol;

@@ -1,0 +1,305 @@
+//! Spilling (thesis 3.4–3.12, model.md §5 and §7.4): boundary A through the lowest rim
+//! (3.4–3.6), boundary B (3.7, 3.8), `K = min(A, B)` (3.9), the spill of what stands above `K`
+//! (3.11, 3.12) as free-fall particles that land on the plate or the counter.
+//!
+//! Default scene: the pan's floor centre rests at world (0, 0.15, 0); tilting lowers its +x
+//! side; the plate (Ø0.26 m) sits on the counter at world x = 0.25 m. 0.8 L of rice, θ = 35°.
+
+mod common;
+
+use chahan::spill_boundary::capacity_m3;
+use chahan::{SimConfig, Simulation};
+use common::*;
+
+const HZ: f64 = 120.0;
+/// Analytic capacity (fine quadrature of ∫ max(0, K) dA) versus what the 331-point lattice
+/// can hold (`A_cell Σ max(0, K_i)`): they differ by < 0.4 % of the serving at every tilt
+/// from 5° to 80° (measured); we allow 1 % of the serving.
+const CAPACITY_TOLERANCE: f64 = 0.01;
+
+fn capacity(sim: &Simulation, tilt_deg: f64) -> f64 {
+    capacity_m3(
+        &sim.config().container,
+        sim.config().params.repose_angle_rad,
+        tilt_deg.to_radians(),
+        0.002,
+    )
+}
+
+/// Tilt at 5°/s (eased in over the first 0.5 s) up to `max_deg`, then held.
+fn slow_tilt(max_deg: f64) -> impl Fn(f64) -> f64 {
+    move |t: f64| {
+        let ease = 0.5;
+        let deg = if t < ease {
+            5.0 * t * t / (2.0 * ease)
+        } else {
+            5.0 * (t - 0.5 * ease)
+        };
+        deg.min(max_deg)
+    }
+}
+
+/// What the first spill of a slow tilt looked like.
+#[derive(Debug)]
+struct Onset {
+    /// Tilt of the pose at the first step anything spilled, deg.
+    tilt_deg: f64,
+    /// Largest `f − max(K, 0)` over the lattice at that step (after the spill), m, and its
+    /// point's x.
+    top_over_k_m: f64,
+    top_x_m: f64,
+    /// Largest `f − max(K, 0)` over all earlier steps, m.
+    earlier_over_k_m: f64,
+    /// First free-fall particle: pan-local and world position, m.
+    first_local: [f64; 3],
+    first_world: [f64; 3],
+    /// Pan origin in the world at that step, m.
+    pan_world: [f64; 3],
+    /// Plate and counter volume at the first step anything landed, m³.
+    first_landing: Option<(f64, f64)>,
+}
+
+fn slow_tilt_onset(sim: &mut Simulation) -> Onset {
+    let tilt = slow_tilt(70.0);
+    let mut onset: Option<Onset> = None;
+    let mut earlier = f64::NEG_INFINITY;
+    let mut last_tilt = 0.0;
+    run_tilt(sim, HZ, 17.0, &tilt, |s, t| {
+        let heap = s.pan();
+        let (mut top, mut top_x) = (f64::NEG_INFINITY, 0.0);
+        for i in 0..heap.lattice.len() {
+            // The spill takes what stands above max(K, 0) (3.11); where K < 0 (the floor above
+            // boundary A) an empty point has nothing above it.
+            let over = heap.height_m[i] - heap.spill_boundary_m[i].max(0.0);
+            if over > top {
+                (top, top_x) = (over, heap.lattice.x[i]);
+            }
+        }
+        match onset.as_mut() {
+            None if s.stats().spilled_m3 > 0.0 => {
+                onset = Some(Onset {
+                    tilt_deg: tilt(t),
+                    top_over_k_m: top,
+                    top_x_m: top_x,
+                    earlier_over_k_m: earlier,
+                    first_local: [f64::NAN; 3],
+                    first_world: [f64::NAN; 3],
+                    pan_world: [f64::NAN; 3],
+                    first_landing: None,
+                })
+            }
+            None => earlier = earlier.max(top),
+            Some(o) => {
+                if o.first_local[0].is_nan() {
+                    if let Some(p) = s.free_fall().particles.first() {
+                        let pose = s.motion().pose;
+                        o.first_local = pose.to_local(p.position_m).to_array();
+                        o.first_world = p.position_m.to_array();
+                        o.pan_world = pose.position_m.to_array();
+                    }
+                }
+                let v = s.volumes();
+                if o.first_landing.is_none() && v.landed_m3() > 0.0 {
+                    o.first_landing = Some((v.plate_m3, v.counter_m3));
+                }
+            }
+        }
+        last_tilt = tilt(t);
+    });
+    assert_eq!(last_tilt, 70.0);
+    onset.expect("nothing spilled by 70°")
+}
+
+/// 3.4–3.6, 3.11, 3.12: a slow tilt (5°/s) spills first over the lowest rim (+x): the first
+/// free-fall particle leaves near the +x rim (pan-local x > 0.1 m, world x beyond the pan's
+/// centre), the first rice to land lands on the plate, and the plate fills.
+#[test]
+fn slow_tilt_spills_first_over_the_lowest_rim_onto_the_plate() {
+    let mut s = Simulation::new(SimConfig::default()).unwrap();
+    let o = slow_tilt_onset(&mut s);
+    let v = s.volumes();
+    println!(
+        "first spill at {:.2}°; first particle local {:?}, world {:?}; first landing (plate, counter) {:?} m³; \
+         after 70° + hold: plate {:.3}, counter {:.3} of the serving",
+        o.tilt_deg,
+        o.first_local,
+        o.first_world,
+        o.first_landing,
+        v.plate_m3 / v.initial_m3,
+        v.counter_m3 / v.initial_m3
+    );
+    let [lx, _, lz] = o.first_local;
+    assert!(
+        lx > 0.1 && lz.abs() < 0.05,
+        "first particle not at the +x rim: {:?}",
+        o.first_local
+    );
+    assert!(
+        o.first_world[0] > o.pan_world[0],
+        "first particle not on the low side (world)"
+    );
+    let (plate, counter) = o.first_landing.expect("nothing landed");
+    assert!(
+        plate > 0.0 && counter == 0.0,
+        "first landing: plate {plate}, counter {counter}"
+    );
+    assert!(
+        v.plate_m3 > 0.1 * v.initial_m3,
+        "the plate got only {} m³",
+        v.plate_m3
+    );
+    assert!(
+        v.closure_rel_error() <= 1e-9,
+        "closure {}",
+        v.closure_rel_error()
+    );
+}
+
+/// 3.9–3.11 and §7.4: no rice leaves before the surface reaches the spill boundary. Before
+/// the first spill every height stands below its `K`; at the first spill the rice stands at
+/// `K` (what stood above it has left) at a point near the lowest rim; and the analytic
+/// capacity at that tilt no longer holds the serving (nothing spills while it does).
+#[test]
+fn nothing_spills_before_the_rice_reaches_the_spill_boundary() {
+    let mut s = Simulation::new(SimConfig::default()).unwrap();
+    let o = slow_tilt_onset(&mut s);
+    let serving = s.volumes().initial_m3;
+    let cap = capacity(&s, o.tilt_deg);
+    println!(
+        "first spill at {:.2}° (capacity there {:.3} of the serving); max f − K before: {:.2e} m, \
+         at the spill: {:.2e} m at x = {:.3} m",
+        o.tilt_deg,
+        cap / serving,
+        o.earlier_over_k_m,
+        o.top_over_k_m,
+        o.top_x_m
+    );
+    assert!(
+        o.earlier_over_k_m < 0.0,
+        "rice stood above K before anything spilled"
+    );
+    assert!(
+        o.top_over_k_m >= -1e-12,
+        "spilled while every height was below K"
+    );
+    assert!(
+        o.top_x_m > 0.1,
+        "the first spill was not at the lowest rim (x = {})",
+        o.top_x_m
+    );
+    assert!(
+        cap <= serving * (1.0 + CAPACITY_TOLERANCE),
+        "spilled at {:.2}° where the capacity {cap} still holds the serving {serving}",
+        o.tilt_deg
+    );
+}
+
+/// 3.4–3.9 against `spill_boundary::capacity_m3`: tilting in 5° steps (1 s eased ramp, 2 s
+/// hold) from level to 80°, the rice left in the pan at the end of each hold never exceeds the
+/// analytic capacity at that tilt (+1 % of the serving, the lattice-vs-quadrature tolerance;
+/// rice still in the air is not counted as retained), and while the capacity holds the whole
+/// serving nothing spills at all.
+#[test]
+fn retained_rice_never_exceeds_the_analytic_capacity() {
+    let mut s = Simulation::new(SimConfig::default()).unwrap();
+    let serving = s.volumes().initial_m3;
+    let mut rows = Vec::new();
+    for k in 0..16 {
+        let (from, to) = (5.0 * k as f64, 5.0 * (k + 1) as f64);
+        let mut spilled = 0.0;
+        run_tilt(
+            &mut s,
+            HZ,
+            3.0,
+            |t| from + (to - from) * smoothstep(t),
+            |s, _| {
+                spilled += s.stats().spilled_m3;
+            },
+        );
+        let v = s.volumes();
+        let cap = capacity(&s, to);
+        rows.push((to, v.pan_m3 / serving, cap / serving, v.air_m3 / serving));
+        if cap >= serving {
+            assert_eq!(
+                spilled, 0.0,
+                "{to}°: spilled {spilled} m³ though the capacity holds it all"
+            );
+        }
+        assert!(
+            v.pan_m3 <= cap + CAPACITY_TOLERANCE * serving,
+            "{to}°: retained {:.4} of the serving, capacity {:.4}",
+            v.pan_m3 / serving,
+            cap / serving
+        );
+        assert!(v.closure_rel_error() <= 1e-9);
+    }
+    for (deg, kept, cap, air) in &rows {
+        println!(
+            "{deg:4.0}°: retained {kept:.4}, capacity {:.4}, in the air {air:.4}",
+            cap.min(1.0)
+        );
+    }
+}
+
+/// 3.6 with `β ≥ θ + 90°`: boundary A lies below the floor everywhere, so a pan turned over
+/// (150°, reached smoothly over 3 s) empties completely, and all of it lands on the plate or
+/// the counter.
+#[test]
+fn turned_over_pan_empties_onto_the_plate_and_counter() {
+    let mut s = Simulation::new(SimConfig::default()).unwrap();
+    run_tilt(&mut s, HZ, 7.0, |t| 150.0 * smoothstep(t / 3.0), |_, _| {});
+    let v = s.volumes();
+    println!(
+        "turned over: pan {:.2e}, air {:.2e}, plate {:.3}, counter {:.3} of the serving",
+        v.pan_m3 / v.initial_m3,
+        v.air_m3 / v.initial_m3,
+        v.plate_m3 / v.initial_m3,
+        v.counter_m3 / v.initial_m3
+    );
+    assert!(
+        v.pan_m3 <= 1e-6 * v.initial_m3,
+        "{} m³ stayed in the pan",
+        v.pan_m3
+    );
+    assert!(
+        v.landed_m3() >= 0.999 * v.initial_m3,
+        "only {} m³ landed",
+        v.landed_m3()
+    );
+    assert!(v.closure_rel_error() <= 1e-9);
+}
+
+/// 3.11, 3.12 (reading: the fraction of a particle carries over to the next step): once the
+/// spill stops, the rice waiting at the spill boundary leaves too, so everything that spilled
+/// ends up landed. Tilt to 70° at 5°/s, hold, level the pan over 2 s and hold 3 s: less than
+/// 0.1 % of the serving may remain "in the air".
+#[test]
+fn spilled_rice_all_lands_once_the_spill_stops() {
+    let mut s = Simulation::new(SimConfig::default()).unwrap();
+    let tilt = slow_tilt(70.0);
+    run_tilt(&mut s, HZ, 16.0, &tilt, |_, _| {});
+    run_tilt(
+        &mut s,
+        HZ,
+        5.0,
+        |t| 70.0 * (1.0 - smoothstep(t / 2.0)),
+        |_, _| {},
+    );
+    let v = s.volumes();
+    let waiting = s.pan().spill_carry_m3.iter().filter(|&&c| c > 0.0).count();
+    println!(
+        "levelled after spilling: pan {:.4}, air {:.5} ({} particles, carry at {waiting} points), \
+         plate {:.4}, counter {:.4}",
+        v.pan_m3 / v.initial_m3,
+        v.air_m3 / v.initial_m3,
+        s.free_fall().particles.len(),
+        v.plate_m3 / v.initial_m3,
+        v.counter_m3 / v.initial_m3
+    );
+    assert!(v.landed_m3() > 0.1 * v.initial_m3, "the test did not spill");
+    assert!(
+        v.air_m3 <= 1e-3 * v.initial_m3,
+        "{:.2} % of the serving is still in the air 3 s after levelling",
+        100.0 * v.air_m3 / v.initial_m3
+    );
+}
