@@ -62,6 +62,10 @@ uint32_t chahan_last_create_error_len(void);
 void chahan_sim_free(ChahanSim *sim);
 int32_t chahan_sim_reset(ChahanSim *sim, uint32_t seed);
 
+/* Heaps the serving into a low mound of radius radius_m (m) in the middle of the floor, as rice
+ * looks just tipped into the pan; empties plate, counter and air. */
+int32_t chahan_sim_heap_mound(ChahanSim *sim, double radius_m);
+
 int32_t chahan_sim_set_param(ChahanSim *sim, uint32_t param, double value);
 double chahan_sim_get_param(const ChahanSim *sim, uint32_t param);
 

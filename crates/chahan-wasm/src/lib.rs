@@ -242,6 +242,23 @@ pub unsafe extern "C" fn chahan_sim_reset(sim: *mut Handle, seed: u32) -> i32 {
 }
 
 #[no_mangle]
+pub unsafe extern "C" fn chahan_sim_heap_mound(sim: *mut Handle, radius_m: f64) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    match h.sim.heap_into_mound(radius_m) {
+        Ok(()) => {
+            h.refresh();
+            OK
+        }
+        Err(e) => {
+            h.error = e.to_string();
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+
+#[no_mangle]
 pub unsafe extern "C" fn chahan_sim_set_param(sim: *mut Handle, param: u32, value: f64) -> i32 {
     let Some(h) = handle_mut(sim) else {
         return E_NULL;

@@ -70,6 +70,7 @@ pub fn collapse(
         let mut worst = 0.0f64;
         let mut moved = 0.0;
         let mut pile_moved = 0.0;
+        let mut changed = false; // did this sweep write any height?
         let forward = sweep % 2 == 0;
         let n = lattice.pairs.len();
         for k in 0..n {
@@ -89,6 +90,7 @@ pub fn collapse(
                 let over = height_m[front] - height_m[back] - had.max(pl.slope * dist);
                 if over > tolerance_m * 0.5 {
                     let delta = (0.5 * over).min(height_m[front]);
+                    changed = true;
                     height_m[front] -= delta;
                     height_m[back] += delta;
                     moved += delta;
@@ -117,6 +119,9 @@ pub fn collapse(
             } else {
                 (j, i, -1.0)
             };
+            if height_m[from] <= 0.0 {
+                continue; // bare floor steeper than θ: nothing to move (δ would clamp to 0)
+            }
             // Moving δ from `from` to `to` changes u by 2δ·sign; find the u' at the limit.
             let u_target =
                 limit_root(a, c, sin2, d2, u, sign).unwrap_or(u + sign * over / (-c).max(0.05));
@@ -124,6 +129,7 @@ pub fn collapse(
             if let Some(o) = overflow.as_mut() {
                 let room = (o.boundary_m[to].max(0.0) - height_m[to]).max(0.0);
                 if delta > room {
+                    changed = true;
                     // `to` fills up to its lip; what still stands too steep above `from` pours
                     // over it: lower `from` alone (u moves by δ·sign) until the slope is at θ.
                     height_m[from] -= room;
@@ -142,6 +148,7 @@ pub fn collapse(
             if delta <= 0.0 {
                 continue;
             }
+            changed = true;
             height_m[from] -= delta;
             height_m[to] += delta;
             moved += delta;
@@ -151,6 +158,13 @@ pub fn collapse(
         stats.pile_moved_m3 += pile_moved * lattice.cell_area_m2;
         stats.residual_m = worst;
         if worst <= tolerance_m {
+            break;
+        }
+        if !changed {
+            // A sweep that wrote nothing leaves the heights as they were, so every further
+            // sweep would repeat it exactly (same pairs, same heights, same `worst`, nothing
+            // moved): skip them and report what they would have.
+            stats.sweeps = max_sweeps;
             break;
         }
     }

@@ -311,6 +311,27 @@ impl Simulation {
         Ok(())
     }
 
+    /// Heaps the serving (the initial volume) into a low paraboloid mound of radius
+    /// `radius_m` in the middle of the floor, as rice looks just tipped into the pan; empties
+    /// everything else. Refuses a radius outside (2 spacings, floor inradius].
+    pub fn heap_into_mound(&mut self, radius_m: f64) -> Result<(), StepError> {
+        let l = &self.pan.lattice;
+        let max = self.pan.container.inradius_m();
+        if !radius_m.is_finite() || radius_m < 2.0 * l.spacing_m || radius_m > max {
+            return Err(StepError::Heights(format!(
+                "mound radius {radius_m} m must be between {} and {max} m",
+                2.0 * l.spacing_m
+            )));
+        }
+        let shape: Vec<f64> = (0..l.len())
+            .map(|i| (1.0 - (l.x[i] * l.x[i] + l.z[i] * l.z[i]) / (radius_m * radius_m)).max(0.0))
+            .collect();
+        let sum: f64 = shape.iter().sum::<f64>() * l.cell_area_m2;
+        let scale = self.initial_volume_m3 / sum;
+        let heights: Vec<f64> = shape.iter().map(|s| s * scale).collect();
+        self.set_pan_heights(&heights)
+    }
+
     /// Puts the pan at `pose`, at rest, without stepping (no acceleration is felt).
     pub fn teleport(&mut self, pose: PanPose) -> Result<(), StepError> {
         let pose = validate_pose(pose)?;

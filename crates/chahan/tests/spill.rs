@@ -44,8 +44,8 @@ fn slow_tilt(max_deg: f64) -> impl Fn(f64) -> f64 {
 struct Onset {
     /// Tilt of the pose at the first step anything spilled, deg.
     tilt_deg: f64,
-    /// Largest `f − max(K, 0)` over the lattice at that step (after the spill), m, and its
-    /// point's x.
+    /// Largest `f − max(K, 0)` over the points holding rice at that step (after the spill),
+    /// m, and its point's x.
     top_over_k_m: f64,
     top_x_m: f64,
     /// Largest `f − max(K, 0)` over all earlier steps, m.
@@ -68,10 +68,10 @@ fn slow_tilt_onset(sim: &mut Simulation) -> Onset {
         let heap = s.pan();
         let (mut top, mut top_x) = (f64::NEG_INFINITY, 0.0);
         for i in 0..heap.lattice.len() {
-            // The spill takes what stands above max(K, 0) (3.11); where K < 0 (the floor above
-            // boundary A) an empty point has nothing above it.
+            // The spill takes what stands above max(K, 0) (3.11); only points holding rice
+            // count (where K < 0, the floor above boundary A, the spill leaves them empty).
             let over = heap.height_m[i] - heap.spill_boundary_m[i].max(0.0);
-            if over > top {
+            if heap.height_m[i] > 0.0 && over > top {
                 (top, top_x) = (over, heap.lattice.x[i]);
             }
         }
