@@ -102,7 +102,7 @@ impl Kinematics {
             .pose
             .orientation
             .conjugate()
-            .mul(q)
+            .compose(q)
             .to_rotation_vector()
             * (1.0 / dt_s);
         let omega = blend(prev.angular_velocity_pan_rad_s, w_raw);

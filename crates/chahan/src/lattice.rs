@@ -199,12 +199,12 @@ impl Lattice {
 
 const MAX_POINTS: usize = 20_000_000;
 
+/// x, z, spacing and triangles of a freshly laid lattice.
+type Points = (Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>);
+
 /// Ring k at radius k·h, 6k points; the outer boundary (n + ½)h is the inscribed circle, so
 /// each point stands for the same area π(n + ½)²h² / N ≈ πh²/3.
-fn ring_points(
-    container: &Container,
-    rings: u32,
-) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>), LatticeError> {
+fn ring_points(container: &Container, rings: u32) -> Result<Points, LatticeError> {
     if !(2..=2000).contains(&rings) {
         return Err(LatticeError::TooFewRings(rings));
     }
@@ -260,10 +260,7 @@ fn ring_points(
 }
 
 /// A square grid aligned on the origin, keeping points at least a quarter spacing inside.
-fn square_points(
-    container: &Container,
-    spacing: f64,
-) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<[u32; 3]>), LatticeError> {
+fn square_points(container: &Container, spacing: f64) -> Result<Points, LatticeError> {
     if !spacing.is_finite() || spacing <= 0.0 {
         return Err(LatticeError::BadSpacing(spacing));
     }

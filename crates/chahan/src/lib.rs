@@ -38,6 +38,9 @@
 //!
 //! [`lattice_only`] replaces 5–7 in the old model of reference [14].
 
+// Per-point stages index several structure-of-arrays buffers with one index.
+#![allow(clippy::needless_range_loop)]
+
 pub mod container;
 pub mod deformation_surface;
 pub mod existence_probability;

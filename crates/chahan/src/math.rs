@@ -140,7 +140,7 @@ impl Quat {
         self.x * o.x + self.y * o.y + self.z * o.z + self.w * o.w
     }
     /// Hamilton product `self * o` (apply `o` first, then `self`).
-    pub fn mul(self, o: Quat) -> Quat {
+    pub fn compose(self, o: Quat) -> Quat {
         Quat {
             w: self.w * o.w - self.x * o.x - self.y * o.y - self.z * o.z,
             x: self.w * o.x + self.x * o.w + self.y * o.z - self.z * o.y,

@@ -45,6 +45,7 @@ pub struct Overflow<'a> {
 /// Relaxes `height_m` so that between neighbours `|e_i − e_j| ≤ tan θ · h_ij`, with
 /// `e = −ĝ · (x, f, z)` the elevation along the effective vertical and `h_ij` their
 /// horizontal separation. `force` is the force per unit mass in the pan frame (m/s²).
+#[allow(clippy::too_many_arguments)] // the stage's inputs, each named at the call
 pub fn collapse(
     lattice: &Lattice,
     height_m: &mut [f64],
