@@ -3,6 +3,7 @@
 
 mod args;
 mod bench;
+mod collapse;
 mod plot;
 mod recordings;
 mod sweep;
@@ -23,6 +24,7 @@ USAGE:
 COMMANDS:
     replay FILE        replay a recorded pan motion; print the volume table
     sweep-tilt         tilt slowly; retained fraction against the analytic capacity
+    collapse           a column of rice collapses to a cone at its angle of repose
     bench              time the step per lattice size (ns per point per step)
     make-recordings DIR  write the shipped parametric recordings into DIR
     help [COMMAND]     this text, or a command's
@@ -72,12 +74,14 @@ fn run(argv: &[String]) -> Result<(), CliError> {
         "replay" => replay_command(rest),
         "sweep-tilt" => sweep::command(rest),
         "bench" => bench::command(rest),
+        "collapse" => collapse::command(rest),
         "make-recordings" => make_recordings(rest),
         "help" | "--help" | "-h" => {
             match rest.first().map(String::as_str) {
                 Some("replay") => println!("{REPLAY_USAGE}"),
                 Some("sweep-tilt") => println!("{}", sweep::USAGE),
                 Some("bench") => println!("{}", bench::USAGE),
+                Some("collapse") => println!("{}", collapse::USAGE),
                 Some("make-recordings") => println!("{MAKE_RECORDINGS_USAGE}"),
                 _ => println!("{USAGE}"),
             }
