@@ -4,6 +4,7 @@
 mod args;
 mod bench;
 mod collapse;
+mod plausibility;
 mod plot;
 mod recordings;
 mod sweep;
@@ -25,6 +26,7 @@ COMMANDS:
     replay FILE        replay a recorded pan motion; print the volume table
     sweep-tilt         tilt slowly; retained fraction against the analytic capacity
     collapse           a column of rice collapses to a cone at its angle of repose
+    plausibility       slide onset against atan(μ_s); crossing time against a sliding block
     bench              time the step per lattice size (ns per point per step)
     make-recordings DIR  write the shipped parametric recordings into DIR
     help [COMMAND]     this text, or a command's
@@ -75,6 +77,7 @@ fn run(argv: &[String]) -> Result<(), CliError> {
         "sweep-tilt" => sweep::command(rest),
         "bench" => bench::command(rest),
         "collapse" => collapse::command(rest),
+        "plausibility" => plausibility::command(rest),
         "make-recordings" => make_recordings(rest),
         "help" | "--help" | "-h" => {
             match rest.first().map(String::as_str) {
@@ -82,6 +85,7 @@ fn run(argv: &[String]) -> Result<(), CliError> {
                 Some("sweep-tilt") => println!("{}", sweep::USAGE),
                 Some("bench") => println!("{}", bench::USAGE),
                 Some("collapse") => println!("{}", collapse::USAGE),
+                Some("plausibility") => println!("{}", plausibility::USAGE),
                 Some("make-recordings") => println!("{MAKE_RECORDINGS_USAGE}"),
                 _ => println!("{USAGE}"),
             }
