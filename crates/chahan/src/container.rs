@@ -261,10 +261,15 @@ impl Container {
     /// Smallest inside distance of any floor point: the inradius about the best centre, m
     /// (estimated at the vertex centroid, exact for regular polygons and rectangles).
     pub fn inradius_m(&self) -> f64 {
+        let [cx, cz] = self.centre();
+        self.inside_distance(cx, cz)
+    }
+    /// The vertex centroid (x, z), m: the centre of ring lattices and of the inradius.
+    pub fn centre(&self) -> [f64; 2] {
         let n = self.vertices.len() as f64;
         let cx = self.vertices.iter().map(|v| v[0]).sum::<f64>() / n;
         let cz = self.vertices.iter().map(|v| v[1]).sum::<f64>() / n;
-        self.inside_distance(cx, cz)
+        [cx, cz]
     }
 }
 

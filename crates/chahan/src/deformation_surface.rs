@@ -75,7 +75,9 @@ impl Surface {
         let a = self.semi_major_m;
         let ellipse = if along < a {
             let t = along / a;
-            libm::sqrt(1.0 - t * t) // 2.15 with L = |S·(P − D)| (2.14, reading)
+            // 2.15 with L = |S·(P − D)| (2.14, reading); sqrt is exact (IEEE 754), so the
+            // instruction gives libm's bits (WebAssembly would run libm's software root).
+            (1.0 - t * t).sqrt()
         } else {
             0.0
         };

@@ -50,7 +50,7 @@ pub fn draw(heap: &mut Heap, settings: &DrawSettings) {
             decided == 1 // 3.3.3: keep the decision while still
         } else {
             let p = if f > h_m {
-                (change / h_m).min(1.0)
+                at_most_one(change / h_m)
             } else {
                 f / h_m
             }; // 3.1, 3.2
@@ -73,6 +73,17 @@ pub fn draw(heap: &mut Heap, settings: &DrawSettings) {
                 h_m as f32,
             ]);
         }
+    }
+}
+
+/// `x.min(1.0)` for the finite, non-negative ratio of 3.1: a compare, which WebAssembly runs
+/// inline where `f64::min` becomes a call to `fmin`.
+#[inline]
+fn at_most_one(x: f64) -> f64 {
+    if x < 1.0 {
+        x
+    } else {
+        1.0
     }
 }
 

@@ -56,8 +56,9 @@ pub struct Landed {
 #[derive(Clone, Debug, Default)]
 pub struct FreeFall {
     pub particles: Vec<Particle>,
-    /// Each point's carry after the last emission, m³: a carry that did not grow since has
-    /// stopped spilling, and its last fraction of a particle leaves as a smaller one.
+    /// Each point's carry after the last emission, m³: a carry growing by less than 2 % of a
+    /// particle per 1/60 s has (nearly) stopped spilling, and its fraction of a particle leaves as a
+    /// smaller one instead of waiting at the rim.
     last_carry_m3: Vec<f64>,
     /// x, y, z (world, m) and diameter (m) per particle.
     pub render: Vec<f32>,
@@ -78,7 +79,8 @@ impl FreeFall {
     }
 
     /// Turns each point's carry into particles of one particle volume `A·H_m` or a small clump
-    /// (3.12: the fraction of a particle stays in the carry for the next step).
+    /// (3.12: the fraction of a particle stays in the carry for the next step). Returns the
+    /// volume of crumbs given back to the pan's heightfield, m³.
     #[allow(clippy::too_many_arguments)]
     pub fn emit(
         &mut self,
@@ -91,7 +93,9 @@ impl FreeFall {
         max_clump: u32,
         seed: u64,
         stream: u64,
-    ) {
+        dt_s: f64,
+    ) -> f64 {
+        let mut returned = 0.0;
         let h_m = pan.lattice.spacing_m;
         let unit = pan.lattice.cell_area_m2 * h_m;
         let tan_theta = libm::tan(repose_angle_rad);
@@ -101,7 +105,16 @@ impl FreeFall {
             let mut draw = 0u64;
             // A point that stopped spilling (or has no rice left) lets its last fraction of a
             // particle go as a smaller one.
-            let stalled = pan.spill_carry_m3[i] == self.last_carry_m3[i];
+            // growth per 1/60 s, so that the rule does not depend on the step rate
+            let stalled =
+                (pan.spill_carry_m3[i] - self.last_carry_m3[i]) * (1.0 / 60.0) / dt_s < 0.02 * unit;
+            if stalled && pan.height_m[i] > 0.0 && pan.spill_carry_m3[i] < 0.05 * unit {
+                // A crumb too small to draw never left: it settles back where it spilled.
+                let c = pan.spill_carry_m3[i];
+                pan.height_m[i] += c / pan.lattice.cell_area_m2;
+                pan.spill_carry_m3[i] = 0.0;
+                returned += c;
+            }
             let emptied = (stalled || pan.height_m[i] <= 0.0) && pan.spill_carry_m3[i] > 0.0;
             while pan.spill_carry_m3[i] >= unit || (emptied && pan.spill_carry_m3[i] > 0.0) {
                 let whole = ((pan.spill_carry_m3[i] / unit) as u32).max(1);
@@ -160,6 +173,7 @@ impl FreeFall {
             }
             self.last_carry_m3[i] = pan.spill_carry_m3[i];
         }
+        returned
     }
 
     /// Moves every particle by `dt_s` and lands those that reach a body.

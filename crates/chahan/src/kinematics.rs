@@ -92,7 +92,12 @@ impl Kinematics {
         } else {
             1.0
         };
-        let blend = |old: Vec3, new: Vec3| old + (new - old) * k;
+        // Values decaying towards zero are flushed well before they turn subnormal.
+        let flush = |v: f64| if v.abs() < 1e-30 { 0.0 } else { v };
+        let blend = |old: Vec3, new: Vec3| {
+            let b = old + (new - old) * k;
+            Vec3::new(flush(b.x), flush(b.y), flush(b.z))
+        };
 
         let v_raw = (pose.position_m - prev.pose.position_m) * (1.0 / dt_s);
         let velocity = blend(prev.velocity_world_m_s, v_raw);

@@ -14,7 +14,8 @@ use core::fmt;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LatticeSpec {
     /// `rings` concentric rings around a centre point, 6k points on ring k:
-    /// `1 + 3n(n+1)` points. Fits the container's inscribed circle.
+    /// `1 + 3n(n+1)` points. Fits the circle inscribed about the floor's vertex centroid
+    /// (for a lopsided floor it leaves the corners empty).
     Ring { rings: u32 },
     /// A square grid of the given spacing, m, clipped to the floor polygon.
     Square { spacing_m: f64 },
@@ -214,17 +215,18 @@ fn ring_points(container: &Container, rings: u32) -> Result<Points, LatticeError
         return Err(LatticeError::TooManyPoints(count));
     }
     let radius = container.inradius_m();
+    let [cx, cz] = container.centre();
     let h = radius / (n as f64 + 0.5);
     let mut x = Vec::with_capacity(count);
     let mut z = Vec::with_capacity(count);
-    x.push(0.0);
-    z.push(0.0);
+    x.push(cx);
+    z.push(cz);
     for k in 1..=n {
         let r = h * k as f64;
         for j in 0..6 * k {
             let t = core::f64::consts::TAU * j as f64 / (6 * k) as f64;
-            x.push(r * libm::cos(t));
-            z.push(r * libm::sin(t));
+            x.push(cx + r * libm::cos(t));
+            z.push(cz + r * libm::sin(t));
         }
     }
     // Triangulate ring k−1 to ring k by walking both rings in angle order.

@@ -73,9 +73,10 @@ pub struct Params {
     pub collapse_max_sweeps: u32,
     /// Time constant of the low-pass on the pan's measured acceleration and angular velocity, s.
     pub kinematics_filter_s: f64,
-    /// Time constant of the low-pass on the force that places spill boundary A, s: the rice
-    /// needs time to flow to the rim, so a brief shake does not empty the pan.
-    pub spill_filter_s: f64,
+    /// Time constant of the low-pass on the force that places spill boundary A and tilts the
+    /// effective horizontal of the repose collapse, s: rice needs time to flow, so a brief
+    /// shake neither empties the pan nor carries a heap across it in one step.
+    pub flow_filter_s: f64,
     /// Speed at which spilled rice runs along the spill boundary to the rim, m/s.
     pub rim_run_speed_m_s: f64,
     /// Largest number of free-fall particles alive at once.
@@ -102,7 +103,7 @@ impl Default for Params {
             collapse_tolerance_fraction: 1e-3,
             collapse_max_sweeps: 48,
             kinematics_filter_s: 0.02,
-            spill_filter_s: 0.15,
+            flow_filter_s: 0.15,
             rim_run_speed_m_s: 0.4,
             particle_capacity: 20_000,
             max_clump: 3,
@@ -149,7 +150,7 @@ impl Params {
             10_000.0,
         )?;
         check("kinematics_filter_s", self.kinematics_filter_s, 0.0, 1.0)?;
-        check("spill_filter_s", self.spill_filter_s, 0.0, 5.0)?;
+        check("flow_filter_s", self.flow_filter_s, 0.0, 5.0)?;
         check("rim_run_speed_m_s", self.rim_run_speed_m_s, 1e-3, 100.0)?;
         check("particle_capacity", self.particle_capacity as f64, 1.0, 1e7)?;
         check("max_clump", self.max_clump as f64, 1.0, 64.0)?;

@@ -13,6 +13,9 @@ use crate::math::Vec3;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CollapseStats {
     pub sweeps: u32,
+    /// Of those, the sweeps actually run: once a sweep moves nothing, the rest would repeat
+    /// it exactly and are skipped (they still count in `sweeps`).
+    pub sweeps_run: u32,
     /// Largest remaining excess height over the slope limit, m.
     pub residual_m: f64,
     /// Volume moved between points, m³.
@@ -67,6 +70,7 @@ pub fn collapse(
     }
     let sin2 = libm::sin(repose_angle_rad) * libm::sin(repose_angle_rad);
     let c = g.y; // < 0: a metre of height is `−c` metres of elevation
+    let rise = if -c > 0.05 { -c } else { 0.05 }; // (−c).max(0.05), for the fallback below
     for sweep in 0..max_sweeps {
         let mut worst = 0.0f64;
         let mut moved = 0.0;
@@ -96,7 +100,9 @@ pub fn collapse(
                     height_m[back] += delta;
                     moved += delta;
                     pile_moved += delta;
-                    worst = worst.max(over);
+                    if over > worst {
+                        worst = over;
+                    }
                 }
             }
             // Segment from surface point i to j: (dx, u, dz) with u = f_j − f_i. Its drop along
@@ -109,12 +115,16 @@ pub fn collapse(
             if excess <= 0.0 {
                 continue;
             }
-            // Elevation excess over the slope limit, for the convergence test.
-            let over = libm::fabs(drop) - libm::sqrt(sin2 * (d2 + u * u));
+            // Elevation excess over the slope limit, for the convergence test. (sqrt and abs
+            // are exact in IEEE 754, so the instructions give libm's bits; WebAssembly has no
+            // libm intrinsics on stable Rust and would run libm's software square root.)
+            let over = drop.abs() - (sin2 * (d2 + u * u)).sqrt();
             if over <= tolerance_m * 0.5 {
                 continue;
             }
-            worst = worst.max(over);
+            if over > worst {
+                worst = over; // worst.max(over): both finite, over > 0
+            }
             let (from, to, sign) = if drop > 0.0 {
                 (i, j, 1.0)
             } else {
@@ -125,10 +135,10 @@ pub fn collapse(
             }
             // Moving δ from `from` to `to` changes u by 2δ·sign; find the u' at the limit.
             let u_target =
-                limit_root(a, c, sin2, d2, u, sign).unwrap_or(u + sign * over / (-c).max(0.05));
+                limit_root(a, c, sin2, d2, u, sign).unwrap_or_else(|| u + sign * over / rise);
             let mut delta = (0.5 * (u_target - u) * sign).clamp(0.0, height_m[from]);
             if let Some(o) = overflow.as_mut() {
-                let room = (o.boundary_m[to].max(0.0) - height_m[to]).max(0.0);
+                let room = non_negative(non_negative(o.boundary_m[to]) - height_m[to]);
                 if delta > room {
                     changed = true;
                     // `to` fills up to its lip; what still stands too steep above `from` pours
@@ -137,8 +147,8 @@ pub fn collapse(
                     height_m[to] += room;
                     moved += room;
                     let u1 = height_m[j] - height_m[i];
-                    let fallback = u1 + sign * over / (-c).max(0.05);
-                    let target = limit_root(a, c, sin2, d2, u1, sign).unwrap_or(fallback);
+                    let fallback = || u1 + sign * over / rise;
+                    let target = limit_root(a, c, sin2, d2, u1, sign).unwrap_or_else(fallback);
                     let pour = ((target - u1) * sign).clamp(0.0, height_m[from]);
                     height_m[from] -= pour;
                     o.spilled_m3[to] += pour * o.cell_area_m2;
@@ -155,6 +165,7 @@ pub fn collapse(
             moved += delta;
         }
         stats.sweeps = sweep + 1;
+        stats.sweeps_run = sweep + 1;
         stats.moved_m3 += moved * lattice.cell_area_m2;
         stats.pile_moved_m3 += pile_moved * lattice.cell_area_m2;
         stats.residual_m = worst;
@@ -170,6 +181,17 @@ pub fn collapse(
         }
     }
     stats
+}
+
+/// `x.max(0.0)` for the heights and boundaries here (never NaN, never −0): a compare, which
+/// WebAssembly runs inline where `f64::max` becomes a call to `fmax`.
+#[inline]
+fn non_negative(x: f64) -> f64 {
+    if x > 0.0 {
+        x
+    } else {
+        0.0
+    }
 }
 
 /// The height difference `u'` nearest to `u` on the side `sign` (u grows for +1) at which the
@@ -197,7 +219,7 @@ fn limit_root(a: f64, c: f64, sin2: f64, d2: f64, u: f64, sign: f64) -> Option<f
         if disc < 0.0 {
             return None;
         }
-        let sq = libm::sqrt(disc);
+        let sq = disc.sqrt(); // exact (IEEE 754): the bits of libm::sqrt
         let q = -0.5 * (qb + if qb >= 0.0 { sq } else { -sq });
         if q != 0.0 {
             consider(qc / q);

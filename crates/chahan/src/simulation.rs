@@ -172,6 +172,8 @@ pub struct StepStats {
     pub collapse_sweeps: u32,
     /// Rice that crossed the spill boundary this step, m³.
     pub spilled_m3: f64,
+    /// Free-fall rice that fell back into the pan this step, m³.
+    pub fell_back_m3: f64,
 }
 
 /// A running simulation.
@@ -184,8 +186,9 @@ pub struct Simulation {
     plate_pose: PanPose,
     counter_pose: PanPose,
     kinematics: Kinematics,
-    /// Low-passed force for boundary A, pan frame, m/s².
-    spill_force_m_s2: Vec3,
+    /// Force low-passed over the time rice takes to flow (`Params::flow_filter_s`): places
+    /// boundary A and the effective horizontal of the repose collapse, pan frame, m/s².
+    flow_force_m_s2: Vec3,
     /// Sliding velocity of the group over the floor, pan frame (x, z), m/s.
     slide_velocity_m_s: [f64; 2],
     sliding: bool,
@@ -265,7 +268,7 @@ impl Simulation {
             counter: Heap::new(counter_c, counter_l),
             pan,
             kinematics,
-            spill_force_m_s2: spill_force,
+            flow_force_m_s2: spill_force,
             slide_velocity_m_s: [0.0; 2],
             sliding: false,
             resting_under: None,
@@ -301,6 +304,10 @@ impl Simulation {
         }
         self.pan.height_m.copy_from_slice(heights_m);
         self.pan.previous_height_m.copy_from_slice(heights_m);
+        self.pan
+            .drawn
+            .iter_mut()
+            .for_each(|d| *d = crate::heap::UNDECIDED);
         self.plate.height_m.iter_mut().for_each(|f| *f = 0.0);
         self.counter.height_m.iter_mut().for_each(|f| *f = 0.0);
         self.pan.spill_carry_m3.iter_mut().for_each(|c| *c = 0.0);
@@ -336,7 +343,7 @@ impl Simulation {
     pub fn teleport(&mut self, pose: PanPose) -> Result<(), StepError> {
         let pose = validate_pose(pose)?;
         self.kinematics = Kinematics::at_rest(pose, self.config.params.gravity_m_s2);
-        self.spill_force_m_s2 = self.kinematics.motion().origin_force_pan_m_s2;
+        self.flow_force_m_s2 = self.kinematics.motion().origin_force_pan_m_s2;
         Ok(())
     }
 
@@ -354,13 +361,13 @@ impl Simulation {
 
         // Motion → force (pan frame).
         let motion = *self.kinematics.update(dt_s, pose, p.kinematics_filter_s);
-        let k = if p.spill_filter_s > 0.0 {
-            1.0 - libm::exp(-dt_s / p.spill_filter_s)
+        let k = if p.flow_filter_s > 0.0 {
+            1.0 - libm::exp(-dt_s / p.flow_filter_s)
         } else {
             1.0
         };
-        self.spill_force_m_s2 =
-            self.spill_force_m_s2 + (motion.origin_force_pan_m_s2 - self.spill_force_m_s2) * k;
+        self.flow_force_m_s2 =
+            self.flow_force_m_s2 + (motion.origin_force_pan_m_s2 - self.flow_force_m_s2) * k;
 
         // Lattice model (2.1–2.17), then the repose collapse.
         let group = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
@@ -388,7 +395,7 @@ impl Simulation {
         let spills = self.config.model != Model::LatticeOnly;
         let a = spill_boundary::boundary_a(
             &self.pan.container,
-            self.spill_force_m_s2,
+            self.flow_force_m_s2,
             p.repose_angle_rad,
         );
         if spills {
@@ -403,7 +410,7 @@ impl Simulation {
         if self.config.model != Model::ThesisStrict {
             let slope = self.pile_slope(force);
             let pile = pushed.map(|(s, _)| (s.direction, slope));
-            let collapse = self.collapse_pan(force, pile, spills);
+            let collapse = self.collapse_pan(self.flow_force_m_s2, pile, spills);
             self.stats.collapse_sweeps = collapse.sweeps;
             if let Some((surface, added)) = pushed {
                 self.stop_at_wall(&group, &surface, added, &collapse, force, spills);
@@ -455,7 +462,8 @@ impl Simulation {
         if let Some(rest) = self.resting_under {
             let unit = force * (1.0 / force.length());
             if unit.dot(rest) >= libm::cos(REST_TOLERANCE_RAD) {
-                return None; // still resting against the wall under the same force
+                self.stats.wall_share = 1.0; // still resting against the wall: it takes the push
+                return None;
             }
             self.resting_under = None;
         }
@@ -592,7 +600,7 @@ impl Simulation {
         self.pan
             .height_m
             .copy_from_slice(&self.pan.previous_height_m);
-        self.stats.collapse_sweeps += self.collapse_pan(force, None, spills).sweeps;
+        self.stats.collapse_sweeps += self.collapse_pan(self.flow_force_m_s2, None, spills).sweeps;
         self.slide_velocity_m_s = [0.0, 0.0];
         self.sliding = false;
         self.resting_under = Some(force * (1.0 / force.length()));
@@ -668,7 +676,7 @@ impl Simulation {
 
     fn free_fall_stage(&mut self, dt_s: f64, motion: &PanMotion, a: &BoundaryA) {
         let p = &self.config.params;
-        self.free_fall.emit(
+        let returned = self.free_fall.emit(
             &mut self.pan,
             motion,
             a,
@@ -678,6 +686,7 @@ impl Simulation {
             p.max_clump,
             self.config.seed,
             self.step_index.wrapping_mul(4) + 3,
+            dt_s,
         );
         let landed = self.free_fall.advance(
             dt_s,
@@ -691,7 +700,8 @@ impl Simulation {
                 counter_pose: &self.counter_pose,
             },
         );
-        self.pan_volume_m3 += landed.pan_m3;
+        self.pan_volume_m3 += landed.pan_m3 + returned;
+        self.stats.fell_back_m3 = landed.pan_m3;
     }
 
     fn settle_landed(&mut self) {

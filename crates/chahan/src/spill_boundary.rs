@@ -50,16 +50,26 @@ pub fn height_a(container: &Container, a: &BoundaryA, x: f64, z: f64) -> f64 {
     if a.slope == f64::NEG_INFINITY {
         return f64::NEG_INFINITY;
     }
-    let l = container.edges()[a.lowest_edge]
-        .inside_distance(x, z)
-        .max(0.0); // 3.4
+    let l = non_negative(container.edges()[a.lowest_edge].inside_distance(x, z)); // 3.4
     l * a.slope + container.wall_height_m()
 }
 
 /// `B_ij = D_ij tan θ + K_S` (3.7, 3.8 with `L_ij` read as `D_ij`), m.
 #[inline]
 pub fn height_b(edge_distance_m: f64, tan_theta: f64, wall_height_m: f64) -> f64 {
-    edge_distance_m.max(0.0) * tan_theta + wall_height_m
+    non_negative(edge_distance_m) * tan_theta + wall_height_m
+}
+
+/// `x.max(0.0)` for the distances and boundaries here (never NaN; a −0 input gives +0, which
+/// changes no result below): a compare, which WebAssembly runs inline where `f64::max`
+/// becomes a call to `fmax`.
+#[inline]
+fn non_negative(x: f64) -> f64 {
+    if x > 0.0 {
+        x
+    } else {
+        0.0
+    }
 }
 
 /// Writes `K_ij = min(A_ij, B_ij)` (3.9) for every point.
@@ -90,7 +100,7 @@ pub fn spill(
     let area = lattice.cell_area_m2;
     let mut spilled = 0.0;
     for i in 0..height_m.len() {
-        let k = boundary_m[i].max(0.0);
+        let k = non_negative(boundary_m[i]);
         let f = height_m[i];
         if f > k {
             let o = f - k; // 3.11

@@ -213,9 +213,9 @@ fn each_thin_point_is_drawn_with_probability_f_over_h_m() {
         drawn_volume += h.ep_count() as f64 * l.cell_area_m2 * hm;
     }
     let mut worst: f64 = 0.0;
-    for i in 0..l.len() {
-        let p = h.height_m[i] / hm;
-        let freq = hits[i] as f64 / trials as f64;
+    for (i, (&f, &n)) in h.height_m.iter().zip(&hits).enumerate() {
+        let p = f / hm;
+        let freq = n as f64 / trials as f64;
         let se = (p * (1.0 - p) / trials as f64).sqrt();
         worst = worst.max((freq - p).abs() / (se + 1e-9));
         assert!(
@@ -236,8 +236,6 @@ fn each_thin_point_is_drawn_with_probability_f_over_h_m() {
 /// draw about 0.9 of the points (mean over 50 seeds within 5 standard errors), not keep the
 /// old decisions.
 #[test]
-#[ignore = "model defect: set_pan_heights copies the new heights into previous_height_m and keeps \
-            the old drawn decisions (change 0 ⇒ 'still'), so the old layer's particles stay drawn"]
 fn replaced_heights_are_drawn_for_their_new_height() {
     let (mut count, mut points, runs) = (0usize, 0usize, 50u64);
     for seed in 1..=runs {

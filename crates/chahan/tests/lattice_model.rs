@@ -86,51 +86,39 @@ fn steady_tilt_moves_the_centroid_downhill_and_piles_rice_against_the_low_wall()
 }
 
 /// 2.9–2.11: once the rice rests against the wall the wall takes the whole push (`a = 0`):
-/// within a few seconds of reaching the tilt, the slide speed and the centroid shift fall to
-/// zero, the step that stops it reports `wall_share` = 1, and it stays stopped.
+/// within a few seconds of reaching the tilt (1 s ramp to 30°, then held) the slide speed and
+/// the centroid shift fall to zero for good, and the step on which it stops reports
+/// `wall_share` = 1. (While the tilt still grows the rice may stop and restart.)
 #[test]
 fn motion_stops_once_the_rice_rests_against_the_wall() {
     let mut s = sim(Model::Thesis);
-    let mut stopped_at: Option<f64> = None;
-    let mut share_at_stop = 0.0;
-    let mut moving_after_stop = Vec::new();
-    let mut was_moving = false;
+    let mut steps = Vec::new();
     tilt_and_hold(&mut s, 30.0, 5.0, |s, t| {
         let st = s.stats();
         let moving = st.slide_speed_m_s > 0.0 || st.centroid_shift_m.abs() > 0.0;
-        if was_moving && !moving && stopped_at.is_none() {
-            stopped_at = Some(t);
-            share_at_stop = st.wall_share;
-        } else if stopped_at.is_some() && moving {
-            moving_after_stop.push((t, st.slide_speed_m_s, st.centroid_shift_m));
-        }
-        was_moving |= moving;
+        steps.push((t, moving, st.wall_share));
     });
-    let t = stopped_at.expect("the rice never stopped sliding");
-    println!(
-        "30°: slide stopped at t = {t:.3} s (tilt reached at 1 s), wall_share {share_at_stop}"
-    );
+    let last = steps
+        .iter()
+        .rposition(|s| s.1)
+        .expect("the rice never slid");
+    let (t_last, _, _) = steps[last];
+    let (t_stop, _, share) = *steps.get(last + 1).expect("still sliding at the end");
+    println!("30°: last moving step at t = {t_last:.3} s (tilt reached at 1 s), stopped at {t_stop:.3} s with wall_share {share}");
     assert!(
-        t < 4.0,
+        t_last < 4.0,
         "still sliding {:.2} s after the tilt was reached",
-        t - 1.0
+        t_last - 1.0
     );
     assert_eq!(
-        share_at_stop, 1.0,
-        "the stopping step must report the wall took everything"
-    );
-    assert!(
-        moving_after_stop.is_empty(),
-        "moved again after stopping: {:?}",
-        &moving_after_stop[..moving_after_stop.len().min(5)]
+        share, 1.0,
+        "the stopping step must report that the wall took everything"
     );
 }
 
 /// `StepStats::wall_share` is documented as "0 free, 1 at rest on the wall": while the rice
 /// keeps resting against the wall under the same force it should read 1 on every step.
 #[test]
-#[ignore = "model defect: while the group rests against the wall under an unchanged force, \
-            sliding_surface returns early and StepStats::wall_share reads 0 ('free') instead of 1"]
 fn wall_share_stays_one_while_the_rice_rests_on_the_wall() {
     let mut s = sim(Model::Thesis);
     let mut shares = Vec::new();
@@ -318,8 +306,6 @@ fn reversed_tilt_slides_the_rice_to_the_other_wall() {
 /// 0.8 L serving: 2.12 says the group moves whenever `F ≥ F'_s`, so after resting at the +x
 /// wall it must slide back to the −x side when the tilt reverses.
 #[test]
-#[ignore = "model defect: with 0.8 L at ±25° the rice rests at the +x wall (centroid +0.031 m) \
-            and never leaves it at −25°: every restart is undone by stop_at_wall (see report)"]
 fn shipped_slide_wall_to_wall_brings_a_full_serving_back() {
     let (plus, minus) = cross(0.0008, 25.0);
     println!("0.8 L at ±25°: centroid x {plus:.4} m after +, {minus:.4} m after −");

@@ -1,0 +1,100 @@
+//! `chahan bench --quick --json`: the shape of its output and that every number is finite
+//! and positive. No timing is asserted (the machine may be busy).
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn positive(o: &Value, key: &str) -> f64 {
+    let v = o[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("`{key}` is missing or not a number in {o}"));
+    assert!(
+        v.is_finite() && v > 0.0,
+        "`{key}` = {v} is not finite and positive"
+    );
+    v
+}
+
+fn check_window(w: &Value) {
+    for key in [
+        "ns_per_point_step",
+        "step_us",
+        "bytes_per_point_step",
+        "effective_gb_s",
+        "triad_gb_s",
+        "roofline_fraction",
+    ] {
+        positive(w, key);
+    }
+    let stages = w["stages_ns_per_point"]
+        .as_object()
+        .unwrap_or_else(|| panic!("no stages_ns_per_point in {w}"));
+    for name in [
+        "moments",
+        "deformation_surface",
+        "volume_correction",
+        "repose_collapse",
+        "spill_boundary",
+        "spill",
+        "free_fall",
+        "existence_probability",
+        "landed_heaps",
+    ] {
+        positive(&Value::Object(stages.clone()), name);
+    }
+}
+
+#[test]
+fn bench_quick_json_prints_one_finite_positive_object_per_size() {
+    let out = Command::new(env!("CARGO_BIN_EXE_chahan"))
+        .args(["bench", "--quick", "--json"])
+        .output()
+        .expect("chahan runs");
+    assert!(
+        out.status.success(),
+        "chahan bench failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).expect("UTF-8");
+    let objects: Vec<Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON: {l}: {e}")))
+        .collect();
+    let sizes: Vec<&Value> = objects.iter().filter(|o| o["kind"] == "size").collect();
+    assert!(!sizes.is_empty(), "no size objects in {stdout}");
+    for s in &sizes {
+        let points = s["lattice_points"].as_u64().expect("lattice_points");
+        assert!(points > 0);
+        check_window(s);
+        check_window(&s["rest"]);
+        // Where the WebAssembly part ran, its numbers are finite and positive too.
+        for (key, _) in s.as_object().expect("object") {
+            if key.ends_with("_over_native") || key.ends_with("_ns_per_point_step") {
+                positive(s, key);
+            }
+        }
+    }
+    let kinds: Vec<&str> = objects.iter().filter_map(|o| o["kind"].as_str()).collect();
+    for k in ["scaling", "table_4_1", "machine"] {
+        assert!(kinds.contains(&k), "no `{k}` object in {stdout}");
+    }
+    let table = objects
+        .iter()
+        .find(|o| o["kind"] == "table_4_1")
+        .expect("table");
+    for row in table["rows"].as_array().expect("rows") {
+        positive(row, "native_steps_per_s");
+        positive(row, "thesis_fps");
+    }
+}
+
+#[test]
+fn bench_refuses_unknown_options() {
+    let out = Command::new(env!("CARGO_BIN_EXE_chahan"))
+        .args(["bench", "--frobnicate"])
+        .output()
+        .expect("chahan runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--frobnicate"));
+}
