@@ -29,7 +29,7 @@ function fail(msg) {
     return false;
   }
   if (optional) {
-    console.warn(`[build-wasm] warning: ${msg}\n[build-wasm] no chahan.wasm: open the page with ?fake=1 for the stand-in model.`);
+    console.warn(`[build-wasm] warning: ${msg}\n[build-wasm] no chahan.wasm yet: the page will say so until the model is built.`);
     return false;
   }
   console.error(`[build-wasm] error: ${msg}`);

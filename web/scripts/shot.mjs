@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 /**
  * Dev tool: screenshot the built app. `node scripts/shot.mjs [query] [out.png] [--keys=KeyD:1500,...]`
- * e.g. node scripts/shot.mjs "?fake=1" test-results/fake.png --keys=KeyD:2500
+ * e.g. node scripts/shot.mjs "?quality=low" test-results/shot.png --keys=KeyD:2500
  */
 import { mkdirSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
@@ -30,7 +30,7 @@ try {
     await page.keyboard.up(code);
   }
   if (keys.length) await page.waitForTimeout(wait);
-  await page.screenshot({ path: out });
+  await page.screenshot({ path: out, timeout: 180000 });
   const hud = await page.evaluate(() => [...document.querySelectorAll('[data-testid^=volume-]')].map((e) => `${e.dataset.testid}=${e.textContent}`).join(' '));
   console.log(hud);
   console.log(`wrote ${out}`);

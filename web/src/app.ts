@@ -12,14 +12,14 @@ import * as THREE from 'three';
 import { Body, type ChahanModule, type ChahanSim, type Pose, Param, type Volumes } from './wasm/chahan';
 import { Container, Model, MODEL_NAMES } from './wasm/abi';
 import { DEFAULT_LATTICE, latticePreset, MODEL_OPTIONS } from './sim/presets';
-import { FixedStepper, SIM_DT } from './sim/stepper';
+import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
 import { KeyboardInput } from './input/keyboard';
 import { PointerInput } from './input/pointer';
 import { GamepadInput } from './input/gamepad';
 import { PhoneInput } from './input/phone';
-import { XRInput } from './input/xr';
+import { HANDLE_OFFSET, XRInput } from './input/xr';
 import { parseRecording, type ParsedRecording } from './recording/format';
 import { RecordingPlayer } from './recording/player';
 import { Recorder } from './recording/recorder';
@@ -29,15 +29,24 @@ import { makeRiceTextures, type RiceTextures } from './scene/textures';
 import { SIM_ROOT_IN_ROOM, Stage, type Quality } from './scene/stage';
 import { buildGui, type Settings } from './ui/gui';
 import { Hud } from './ui/hud';
+import { attachRecordingSources } from './ui/recording-sources';
 import { download, h } from './ui/dom';
 import { showFatal, toast } from './ui/messages';
 import { StudyPanel, type StudyMirror } from './study/panel';
 import { VrPanel } from './study/vr-panel';
 
+/** The serving starts as a mound this wide (m), as fried rice just tipped into the pan. */
+const MOUND_RADIUS_M = 0.1;
+
 export interface AppOptions {
   quality: Quality;
-  /** True when running on the TypeScript stand-in model (labelled on screen). */
-  fake: boolean;
+  camera?: number[];
+  /** Cap on simulation steps per rendered frame (default MAX_SUBSTEPS). */
+  maxSubsteps?: number;
+  /** Wall-clock budget for one frame's steps, ms (default STEP_BUDGET_MS). */
+  stepBudgetMs?: number;
+  /** Initial settings from the URL (?lattice=ring-21&model=lattice-only&compare=1). */
+  initial?: Partial<Settings>;
 }
 
 interface World {
@@ -58,7 +67,7 @@ export class App {
   private worlds: World[] = [];
   readonly control = new PanControl();
   readonly driver = new PanDriver();
-  private readonly stepper = new FixedStepper();
+  private readonly stepper: FixedStepper;
   private readonly keyboard = new KeyboardInput();
   private readonly pointer: PointerInput;
   private readonly gamepad = new GamepadInput();
@@ -70,7 +79,8 @@ export class App {
   private readonly labels: HTMLElement;
   readonly settings: Settings;
   private recorder: Recorder | null = null;
-  private player: { player: RecordingPlayer; t: number; name: string } | null = null;
+  /** Live replay: k counts steps; the pose after step k is sample(k·dt), as in replay.rs. */
+  private player: { player: RecordingPlayer; k: number; name: string } | null = null;
   private lastTime = -1;
   private fps = 0;
   private msPerStep = 0;
@@ -85,7 +95,8 @@ export class App {
     readonly opts: AppOptions,
     parent: HTMLElement,
   ) {
-    this.stage = new Stage({ quality: opts.quality, canvasParent: parent });
+    this.stepper = new FixedStepper(SIM_DT, opts.maxSubsteps ?? MAX_SUBSTEPS, opts.stepBudgetMs ?? STEP_BUDGET_MS);
+    this.stage = new Stage({ quality: opts.quality, canvasParent: parent, camera: opts.camera });
     const low = opts.quality === 'low';
     this.riceTex = makeRiceTextures(low ? 512 : 1024);
     this.kitchenTex = makeKitchenTextures();
@@ -99,8 +110,9 @@ export class App {
       muStatic: Number.NaN,
       muKinetic: Number.NaN,
       seed: 1,
-      riceML: 600,
+      riceML: 800, // the model's default (SimConfig::default)
       shadows: true,
+      ...opts.initial,
     };
     this.labels = h('div', { id: 'labels' });
     parent.append(this.labels);
@@ -135,10 +147,7 @@ export class App {
       shadows: () => this.applyShadows(),
     });
     this.buildButtons();
-    this.setupDragAndDrop();
     this.setupContextLoss();
-    void this.loadShippedRecordings();
-    if (opts.fake) this.hud.showError('Running on the TypeScript stand-in model (?fake=1), not the thesis model.');
     this.stage.renderer.setAnimationLoop((t, frame) => this.frame(t, frame));
   }
 
@@ -158,6 +167,7 @@ export class App {
       seed: this.settings.seed,
       volumeM3: this.settings.riceML * 1e-6,
     });
+    sim.heapMound(MOUND_RADIUS_M);
     const scene = new THREE.Scene();
     scene.background = BACKGROUND;
     scene.environment = this.env;
@@ -169,17 +179,24 @@ export class App {
     scene.add(simRoot);
     const kitchen = buildKitchen(this.kitchenTex, { shadowMapSize: this.stage.shadowMapSize, counterHeight: SIM_ROOT_IN_ROOM.p[1] });
     simRoot.add(kitchen.group);
-    const view = new SimView(sim, this.riceTex, { grainShadows: this.opts.quality === 'high' });
+    const high = this.opts.quality === 'high';
+    const view = new SimView(sim, this.riceTex, { grainShadows: high, lowPoly: !high });
     simRoot.add(view.root);
     return { scene, simRoot, sim, view, label };
   }
 
+  private signature = '';
+
   /** Re-creates the simulation(s) for the current settings (lattice, model, compare...). */
   rebuild(): void {
-    for (const w of this.worlds) {
-      w.view.dispose();
-      w.sim.free();
+    const s = this.settings;
+    const signature = JSON.stringify([s.lattice, s.model, s.container, s.compare, s.riceML, s.seed]);
+    if (signature === this.signature && this.worlds.length > 0) {
+      this.resetRice(); // nothing structural changed: fresh rice is enough (and much cheaper)
+      return;
     }
+    this.signature = signature;
+    for (const w of this.worlds) this.disposeWorld(w);
     this.worlds = [];
     const model = MODEL_OPTIONS[this.settings.model] ?? Model.Thesis;
     try {
@@ -204,6 +221,27 @@ export class App {
     this.labels.replaceChildren(...(this.worlds.length > 1 ? this.worlds.map((w) => h('div', { class: 'label' }, w.label)) : []));
   }
 
+  /** Frees a world's model and GPU resources (the shared textures and environment stay). */
+  private disposeWorld(w: World): void {
+    w.view.dispose();
+    w.sim.free();
+    const shared = new Set<THREE.Texture>([this.riceTex.map, this.riceTex.bump, this.kitchenTex.wood, this.kitchenTex.tile, this.env]);
+    w.scene.traverse((o) => {
+      const m = o as THREE.Mesh;
+      if (!m.isMesh) return;
+      m.geometry?.dispose();
+      for (const mat of Array.isArray(m.material) ? m.material : [m.material]) {
+        const map = (mat as THREE.MeshStandardMaterial).map;
+        if (map && !shared.has(map)) map.dispose();
+        mat.dispose();
+      }
+    });
+    w.scene.traverse((o) => {
+      const l = o as THREE.DirectionalLight;
+      if (l.isDirectionalLight) l.shadow.dispose();
+    });
+  }
+
   private readDefaultParams(): void {
     const sim = this.primary.sim;
     this.settings.reposeDeg = sim.getParam(Param.ReposeAngleDeg);
@@ -212,6 +250,7 @@ export class App {
   }
 
   private applyParams(): void {
+    this.hud.showError('');
     for (const w of this.worlds) {
       try {
         w.sim.setParam(Param.ReposeAngleDeg, this.settings.reposeDeg);
@@ -221,6 +260,8 @@ export class App {
         this.hud.showError((e as Error).message);
       }
     }
+    // The model may adjust one value to keep them consistent (μk ≤ μs): show what it uses.
+    this.readDefaultParams();
   }
 
   private applyShadows(): void {
@@ -234,7 +275,10 @@ export class App {
   }
 
   resetRice(): void {
-    for (const w of this.worlds) w.sim.reset(this.settings.seed);
+    for (const w of this.worlds) {
+      w.sim.reset(this.settings.seed);
+      w.sim.heapMound(MOUND_RADIUS_M);
+    }
     this.afterReset();
   }
 
@@ -257,9 +301,11 @@ export class App {
     if (dt > 0) this.fps += (1 / dt - this.fps) * Math.min(1, dt * 2);
     const renderer = this.stage.renderer;
 
-    // 1. polled devices
-    this.keyboard.poll(this.control, dt);
-    this.gamepad.poll(typeof navigator.getGamepads === 'function' ? navigator.getGamepads() : [], this.control, dt);
+    // 1. polled devices (held keys/sticks integrate time: cap it so a stalled frame cannot
+    //    swing the pan to its limit in one go)
+    const inputDt = Math.min(dt, 0.1);
+    this.keyboard.poll(this.control, performance.now());
+    this.gamepad.poll(typeof navigator.getGamepads === 'function' ? navigator.getGamepads() : [], this.control, inputDt);
     if (xrFrame && renderer.xr.isPresenting) {
       const ref = renderer.xr.getReferenceSpace();
       if (ref) this.xr.poll(xrFrame, ref, SIM_ROOT_IN_ROOM, this.control);
@@ -282,11 +328,10 @@ export class App {
     if (this.stepError) return;
     let pose: Pose;
     if (this.player) {
-      this.player.t += h;
-      const p = this.player.player.sample(this.player.t);
-      pose = p ?? this.driver.current();
+      const t = ++this.player.k * h;
+      pose = this.player.player.sample(t);
       this.driver.snapTo(pose);
-      if (this.player.player.done(this.player.t)) {
+      if (this.player.player.done(t)) {
         toast(`Replay of ${this.player.name} finished.`);
         this.stopReplay();
       }
@@ -320,7 +365,7 @@ export class App {
     const w = this.primary;
     const v: Volumes = w.sim.volumes();
     const status = this.player
-      ? `▶ replaying ${this.player.name} (${this.player.t.toFixed(1)} / ${this.player.player.duration.toFixed(1)} s)`
+      ? `▶ replaying ${this.player.name} (${(this.player.k * SIM_DT).toFixed(1)} / ${this.player.player.duration.toFixed(1)} s)`
       : this.recorder
         ? `● recording (${this.recorder.duration.toFixed(1)} s)`
         : '';
@@ -330,7 +375,7 @@ export class App {
         fps: this.fps,
         msPerStep: this.msPerStep,
         latticePoints: w.sim.latticeLen(Body.Pan),
-        model: this.worlds.map((x) => x.label).join(' | ') + (this.opts.fake ? ' (stand-in)' : ''),
+        model: this.worlds.map((x) => x.label).join(' | '),
         device: this.control.lastDevice,
         simTime: w.sim.time(),
         status,
@@ -363,14 +408,8 @@ export class App {
       });
     }
     this.recordButton = this.hud.addButton('● Record', 'record', () => this.toggleRecording());
-    const file = h('input', { type: 'file', accept: '.jsonl,.json,.txt', 'data-testid': 'recording-file', style: 'display:none' });
-    file.addEventListener('change', () => {
-      const f = file.files?.[0];
-      if (f) void f.text().then((t) => this.startReplay(t, f.name));
-      file.value = '';
-    });
-    this.hud.buttons.append(file);
-    this.hud.addButton('Load recording…', 'load-recording', () => file.click());
+    // Recordings come from a file picker, drag-and-drop, or the shipped list; all replay live.
+    attachRecordingSources(this.hud, (text, name) => this.startReplay(text, name));
     this.hud.addButton('User study', 'study', () => this.study.toggle());
   }
 
@@ -399,6 +438,7 @@ export class App {
       session.addEventListener('end', () => this.onXREnd());
       await r.xr.setSession(session);
       this.xr.reset();
+      this.driver.easeIn(1.5);
       this.vrButton.textContent = 'Exit VR';
       document.body.classList.add('in-xr');
     } catch (e) {
@@ -447,9 +487,8 @@ export class App {
     }
     this.resetRice();
     const player = new RecordingPlayer(rec);
-    this.player = { player, t: 0, name };
-    const first = player.sample(0);
-    if (first) this.driver.snapTo(first);
+    this.player = { player, k: 0, name };
+    this.driver.snapTo(player.sample(0));
     const warn = rec.warnings.length ? ` ${rec.warnings.length} implausible sample(s) will be filtered (first: ${rec.warnings[0]}).` : '';
     toast(`Replaying ${name} (${player.duration.toFixed(1)} s).${warn}`, warn ? 8000 : 4000);
   }
@@ -460,43 +499,6 @@ export class App {
     // Continue from where the replay left the pan; the control's targets take over smoothly.
     const p = this.driver.current();
     this.driver.snapTo(p);
-  }
-
-  private async loadShippedRecordings(): Promise<void> {
-    let names: string[] = [];
-    try {
-      const r = await fetch('recordings/index.json');
-      if (r.ok) names = ((await r.json()) as { files?: string[] }).files ?? [];
-    } catch {
-      names = [];
-    }
-    if (names.length === 0) return;
-    const sel = h('select', { 'data-testid': 'shipped-recordings', title: 'Replay a shipped recording' }, h('option', { value: '' }, 'Shipped recordings…'), ...names.map((n) => h('option', { value: n }, n)));
-    sel.addEventListener('change', () => {
-      const n = sel.value;
-      sel.value = '';
-      sel.blur();
-      if (!n) return;
-      void fetch(`recordings/${encodeURIComponent(n)}`)
-        .then((r) => (r.ok ? r.text() : Promise.reject(new Error(`HTTP ${r.status}`))))
-        .then((t) => this.startReplay(t, n))
-        .catch((e: Error) => toast(`Cannot load ${n}: ${e.message}`));
-    });
-    this.hud.buttons.append(sel);
-  }
-
-  private setupDragAndDrop(): void {
-    window.addEventListener('dragover', (e) => {
-      e.preventDefault();
-      document.body.classList.add('dropping');
-    });
-    window.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
-    window.addEventListener('drop', (e) => {
-      e.preventDefault();
-      document.body.classList.remove('dropping');
-      const f = e.dataTransfer?.files?.[0];
-      if (f) void f.text().then((t) => this.startReplay(t, f.name));
-    });
   }
 
   private setupContextLoss(): void {
@@ -515,6 +517,11 @@ export class App {
       document.getElementById('fatal')?.remove();
       toast('Graphics restored.');
     });
+  }
+
+  /** Where the sim frame sits in the XR room and how the pan hangs off the grip (automation). */
+  xrGeometry(): { simRoot: Pose; handle: Pose } {
+    return { simRoot: SIM_ROOT_IN_ROOM, handle: HANDLE_OFFSET };
   }
 
   /** Test/automation hook (also handy in the console). */

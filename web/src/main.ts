@@ -3,13 +3,18 @@
  * model, start the app. Every failure ends in a readable message on the page, never a blank one.
  *
  * Query flags: ?quality=low (small shadow maps, pixel ratio 1: tests and weak GPUs),
- * ?iwer=1 (emulate a Meta Quest 3 with iwer, for development and tests), ?fake=1 (TypeScript
- * stand-in model instead of chahan.wasm, for scene work without a Rust toolchain).
+ * ?iwer=1 (emulate a Meta Quest 3 with iwer, for development and tests),
+ * ?lattice=ring-10|ring-16|ring-21|ring-26|square-5k|…|square-100k, ?model=thesis|thesis-strict|
+ * lattice-only, ?compare=1 (side by side: thesis | lattice-only), ?cam=x,y,z,tx,ty,tz (camera position and target in the sim frame, m), ?substeps=N (more
+ * simulation steps per frame, 1..40: software-rendered tests draw few frames per second),
+ * ?budget=ms (wall-clock budget for one frame's steps, default 40).
  */
 import './style.css';
 import { ChahanModule } from './wasm/chahan';
 import { showFatal } from './ui/messages';
 import { webgl2Problem } from './scene/stage';
+import { LATTICE_PRESETS, MODEL_OPTIONS } from './sim/presets';
+import type { Settings } from './ui/gui';
 
 declare global {
   interface Window {
@@ -39,14 +44,8 @@ async function boot(): Promise<void> {
   }
   const loading = document.getElementById('loading');
   let module: ChahanModule;
-  const fake = params.get('fake') === '1';
   try {
-    if (fake) {
-      const { createFakeAbi } = await import('./wasm/fake-abi');
-      module = ChahanModule.fromExports(createFakeAbi());
-    } else {
-      module = await ChahanModule.load(new URL('chahan.wasm', document.baseURI));
-    }
+    module = await ChahanModule.load(new URL('chahan.wasm', document.baseURI));
   } catch (e) {
     loading?.remove();
     showFatal('The rice model could not be loaded', `${(e as Error).message}. If you are running from source, build it first with “npm run build:wasm” (needs the Rust wasm32 target).`, [
@@ -55,7 +54,27 @@ async function boot(): Promise<void> {
     return;
   }
   const { App } = await import('./app');
-  const app = new App(module, { quality: params.get('quality') === 'low' ? 'low' : 'high', fake }, document.getElementById('app')!);
+  const camera = params.get('cam')?.split(',').map(Number);
+  // Bounded: a large cap would let one slow frame simulate (and cost) too much.
+  const substeps = Math.min(40, Math.max(1, Number(params.get('substeps')) || 0)) || undefined;
+  const initial: Partial<Settings> = {};
+  const lattice = params.get('lattice');
+  if (lattice && LATTICE_PRESETS.some((p) => p.key === lattice)) initial.lattice = lattice;
+  const model = params.get('model');
+  const modelName = model && Object.keys(MODEL_OPTIONS).find((k) => k === model || k.startsWith(`${model} `));
+  if (modelName) initial.model = modelName;
+  if (params.get('compare') === '1') initial.compare = true;
+  const app = new App(
+    module,
+    {
+      quality: params.get('quality') === 'low' ? 'low' : 'high',
+      camera,
+      maxSubsteps: params.has('substeps') ? substeps : undefined,
+      stepBudgetMs: params.has('budget') ? Math.min(1000, Math.max(5, Number(params.get('budget')) || 40)) : undefined,
+      initial,
+    },
+    document.getElementById('app')!,
+  );
   window.__chahan = app;
   loading?.remove();
   document.body.dataset.ready = '1';

@@ -23,6 +23,7 @@ export function angle(a: Quat, b: Quat): number {
   return quatAngle(a, b);
 }
 
-export function fakeKey(code: string, shiftKey = false) {
-  return { code, shiftKey, target: null, repeat: false, preventDefault() {} };
+/** A key event at time `t` ms (the keyboard integrates held time from event timestamps). */
+export function fakeKey(code: string, t: number, shiftKey = false) {
+  return { code, shiftKey, target: null, repeat: false, timeStamp: t, preventDefault() {} };
 }

@@ -93,6 +93,16 @@ describe('PanDriver', () => {
     expect(vecLen(vecSub(next.p, reached.p))).toBeLessThan(0.03);
     expect(quatAngle(next.q, reached.q)).toBeLessThan(0.05);
   });
+  it('easeIn slows the first moves toward a tracked target', () => {
+    const c = new PanControl();
+    const d = new PanDriver();
+    d.easeIn(1);
+    c.setAbsolute({ p: [0.5, 0.6, 0.3], q: [0, 0, 0, 1] }, 'xr');
+    const first = d.update(c, 1 / 120);
+    expect(vecLen(vecSub(first.p, PAN_REST_POSITION))).toBeLessThanOrEqual((0.01 * d.tuning.absMaxSpeed) / 120 + 1e-12);
+    const later = drive(c, 2, d);
+    expect(vecLen(vecSub(later.p, [0.5, 0.6, 0.3]))).toBeLessThan(1e-9);
+  });
   it('slew() moves at most the given distance and angle', () => {
     const s = slew({ p: [0, 0, 0], q: [0, 0, 0, 1] }, { p: [1, 0, 0], q: quatAxisAngle([1, 0, 0], 1) }, 0.1, 0.2);
     expect(vecLen(s.p)).toBeCloseTo(0.1, 12);
@@ -105,55 +115,85 @@ describe('keyboard', () => {
     for (const code of ['ArrowRight', 'KeyD']) {
       const c = new PanControl();
       const k = new KeyboardInput();
-      k.onKeyDown(fakeKey(code));
-      k.poll(c, 0.5);
+      k.poll(c, 0);
+      k.onKeyDown(fakeKey(code, 0));
+      k.poll(c, 200);
+      k.onKeyUp(fakeKey(code, 500));
+      k.poll(c, 600);
       expect(c.tiltZ).toBeCloseTo(-KEY_TILT_RATE * 0.5, 12);
-      k.onKeyUp(fakeKey(code));
-      k.poll(c, 0.5);
+      k.poll(c, 1000);
       expect(c.tiltZ).toBeCloseTo(-KEY_TILT_RATE * 0.5, 12); // the tilt is held after release
       const pose = drive(c, 2);
       expect(plusXDrop(pose.q)).toBeLessThan(-0.4);
       expect(c.lastDevice).toBe('keyboard');
     }
   });
+  it('counts a tap shorter than a frame, and is independent of the frame rate', () => {
+    const tilts = [16, 100, 333].map((frame) => {
+      const c = new PanControl();
+      const k = new KeyboardInput();
+      k.poll(c, 0);
+      k.onKeyDown(fakeKey('ArrowLeft', 5));
+      k.onKeyUp(fakeKey('ArrowLeft', 45)); // 40 ms tap
+      k.onKeyDown(fakeKey('ArrowLeft', 1000));
+      k.onKeyUp(fakeKey('ArrowLeft', 1700));
+      for (let t = frame; t < 2500; t += frame) k.poll(c, t);
+      return c.tiltZ;
+    });
+    for (const t of tilts) expect(t).toBeCloseTo(KEY_TILT_RATE * 0.74, 9);
+  });
   it('ArrowUp / W lower the far (−z) side', () => {
     const c = new PanControl();
     const k = new KeyboardInput();
-    k.onKeyDown(fakeKey('KeyW'));
-    k.poll(c, 0.5);
+    k.poll(c, 0);
+    k.onKeyDown(fakeKey('KeyW', 0));
+    k.poll(c, 250);
+    k.poll(c, 500);
     const pose = drive(c, 2);
     expect(rotateVec(pose.q, [0, 0, -1])[1]).toBeLessThan(-0.3);
   });
   it('Shift+arrows and IJKL move, Q/E lift/lower, Space shakes, R levels', () => {
     const c = new PanControl();
     const k = new KeyboardInput();
-    k.onKeyDown(fakeKey('ArrowRight', true));
-    k.onKeyDown(fakeKey('KeyI'));
-    k.onKeyDown(fakeKey('KeyQ'));
-    k.onKeyDown(fakeKey('Space'));
-    k.poll(c, 0.4);
+    k.poll(c, 0);
+    k.onKeyDown(fakeKey('ArrowRight', 0, true));
+    k.onKeyDown(fakeKey('KeyI', 0));
+    k.onKeyDown(fakeKey('KeyQ', 0));
+    k.onKeyDown(fakeKey('Space', 0));
+    k.poll(c, 200);
+    k.poll(c, 400);
     expect(c.tiltZ).toBe(0);
-    expect(c.offset[0]).toBeGreaterThan(0.05);
-    expect(c.offset[1]).toBeGreaterThan(0.05);
-    expect(c.offset[2]).toBeLessThan(-0.05);
+    expect(c.offset[0]).toBeCloseTo(0.1, 9);
+    expect(c.offset[1]).toBeCloseTo(0.1, 9);
+    expect(c.offset[2]).toBeCloseTo(-0.1, 9);
     expect(c.shake).toBe(1);
-    for (const code of ['ArrowRight', 'KeyI', 'KeyQ', 'Space']) k.onKeyUp(fakeKey(code));
-    k.poll(c, 0.1);
+    for (const code of ['ArrowRight', 'KeyI', 'KeyQ', 'Space']) k.onKeyUp(fakeKey(code, 400));
+    k.poll(c, 500);
+    k.poll(c, 600);
     expect(c.shake).toBe(0);
-    k.onKeyDown(fakeKey('KeyE'));
-    k.poll(c, 0.2);
-    k.onKeyUp(fakeKey('KeyE'));
-    expect(c.offset[1]).toBeLessThan(0.1);
-    k.onKeyDown(fakeKey('KeyR'));
-    k.poll(c, 0.016);
+    k.onKeyDown(fakeKey('KeyE', 600));
+    k.onKeyUp(fakeKey('KeyE', 800));
+    k.poll(c, 900);
+    expect(c.offset[1]).toBeCloseTo(0.05, 9);
+    k.onKeyDown(fakeKey('KeyR', 900));
+    k.poll(c, 950);
     expect(c.offset).toEqual([0, 0, 0]);
     expect(c.tiltX).toBe(0);
   });
-  it('ignores keys typed into text fields and releases everything on blur-like clear', () => {
+  it('caps the time one poll applies (a stalled page does not swing the pan to its limit)', () => {
     const c = new PanControl();
     const k = new KeyboardInput();
-    k.onKeyDown({ ...fakeKey('KeyD'), target: { tagName: 'INPUT' } as unknown as EventTarget });
-    k.poll(c, 1);
+    k.poll(c, 0);
+    k.onKeyDown(fakeKey('KeyD', 0));
+    k.poll(c, 5000);
+    expect(c.tiltZ).toBeCloseTo(-KEY_TILT_RATE * 1, 12);
+  });
+  it('ignores keys typed into text fields', () => {
+    const c = new PanControl();
+    const k = new KeyboardInput();
+    k.poll(c, 0);
+    k.onKeyDown({ ...fakeKey('KeyD', 0), target: { tagName: 'INPUT' } as unknown as EventTarget });
+    k.poll(c, 1000);
     expect(c.tiltZ).toBe(0);
   });
 });

@@ -77,8 +77,9 @@ describe('recording format', () => {
     const r = parseRecording(text);
     expect(r.warnings.length).toBe(3); // jump out, jump back, non-unit
     const player = new RecordingPlayer(r);
+    expect(player.filtered).toBe(1); // the 2 m spike (the non-unit quaternion is normalised)
     for (let t = 0; t <= 0.4; t += 1 / 120) {
-      const p = player.sample(t)!;
+      const p = player.sample(t);
       expect(p.p[0]).toBeLessThan(0.5 + 1e-9);
       expect(Math.hypot(...p.q)).toBeCloseTo(1, 9);
     }
@@ -96,12 +97,13 @@ describe('RecordingPlayer', () => {
       ],
     };
     const pl = new RecordingPlayer(rec);
-    expect(pl.duration).toBe(1);
-    expect(pl.sample(0.5)!.p[0]).toBeCloseTo(0.1, 12);
-    expect(quatAngle(pl.sample(0.5)!.q, quatAxisAngle([0, 0, 1], -0.2))).toBeLessThan(1e-9);
-    expect(pl.sample(5)!.p[0]).toBeCloseTo(0.2, 12);
-    expect(pl.done(1)).toBe(true);
-    expect(pl.sample(0)!.p[0]).toBe(0); // rewinding works
+    expect(pl.duration).toBe(2);
+    expect(pl.sample(0.5).p[0]).toBe(0); // before the first sample: clamped
+    expect(pl.sample(1.5).p[0]).toBeCloseTo(0.1, 12);
+    expect(quatAngle(pl.sample(1.5).q, quatAxisAngle([0, 0, 1], -0.2))).toBeLessThan(1e-6);
+    expect(pl.sample(5).p[0]).toBeCloseTo(0.2, 12);
+    expect(pl.done(2)).toBe(true);
+    expect(pl.sample(1).p[0]).toBe(0); // rewinding works
   });
 });
 

@@ -24,6 +24,17 @@ describe('FixedStepper', () => {
     s.advance(1 / 60, () => steps++);
     expect(steps).toBeLessThanOrEqual(3);
   });
+  it('stops within the wall-clock budget and drops the rest (a slow model does not stall frames)', () => {
+    let now = 0;
+    const s = new FixedStepper(SIM_DT, 20, 40, () => now);
+    let steps = 0;
+    const r = s.advance(0.1, () => {
+      steps++;
+      now += 15; // a 15 ms step
+    });
+    expect(steps).toBe(3);
+    expect(r.dropped).toBeGreaterThan(0.05);
+  });
   it('treats a hidden-tab gap as a pause, and ignores bad frame times', () => {
     const s = new FixedStepper(SIM_DT, 1000);
     let steps = 0;

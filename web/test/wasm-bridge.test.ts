@@ -47,7 +47,7 @@ describe('chahan.wasm bridge', () => {
     expect(s.wallHeightM).toBeCloseTo(0.064, 9);
     let maxR = 0;
     for (let i = 0; i < s.outlineXZ.length; i += 2) maxR = Math.max(maxR, Math.hypot(s.outlineXZ[i]!, s.outlineXZ[i + 1]!));
-    expect(maxR * 2).toBeCloseTo(0.325, 4);
+    expect(Math.abs(maxR * 2 - 0.325)).toBeLessThan(1e-3); // polygon vertices lie just outside the circle
     const plate = sim.body(Body.Plate).pose;
     expect(plate[0]).toBeGreaterThan(0.15); // the plate is on the +x side
     sim.free();
@@ -142,5 +142,28 @@ describe('chahan.wasm bridge', () => {
     expect(closure(r.volumes)).toBeLessThan(1e-9);
     expect(r.volumes.pan).toBeLessThan(r.volumes.initial);
     expect(() => mod.replay('{"format":"nope"}\n', cfg)).toThrow(/format|recording/);
+  });
+});
+
+describe('live replay = the model\'s own replay', () => {
+  it('stepping a shipped recording through the bridge gives the same volumes as chahan_replay', async () => {
+    const { readdirSync } = await import('node:fs');
+    const { parseRecording } = await import('../src/recording/format');
+    const { RecordingPlayer } = await import('../src/recording/player');
+    const dir = resolve(__dirname, '../../recordings');
+    const files = existsSync(dir) ? readdirSync(dir).filter((f) => f.endsWith('.jsonl')) : [];
+    if (files.length === 0) return; // the repository ships none yet
+    const text = readFileSync(resolve(dir, files.includes('tip-out.jsonl') ? 'tip-out.jsonl' : files[0]!), 'utf8');
+    const cfg = { latticeParam: 10, seed: 5, volumeM3: 8e-4 };
+    const headless = mod.replay(text, cfg, 120);
+    const player = new RecordingPlayer(parseRecording(text));
+    const sim = mod.createSim(cfg);
+    const steps = Math.max(0, Math.ceil(player.duration * 120 - 1e-9));
+    const dt = 1 / 120;
+    for (let k = 1; k <= steps; k++) sim.step(dt, player.sample(k * dt)); // k·dt, as replay.rs
+    expect(steps).toBe(headless.steps);
+    expect(sim.volumes()).toEqual(headless.volumes); // bit for bit
+    expect(headless.volumes.pan).toBeLessThan(headless.volumes.initial); // and rice did move out
+    sim.free();
   });
 });

@@ -47,7 +47,10 @@ export class PoseGlitchFilter {
       this.rejected++;
       return this.last ? clonePose(this.last) : null;
     }
-    const s: Pose = { p: [...sample.p], q: quatNormalize(sample.q) };
+    // Like the model's recording parser: quaternions within 1e-12 of unit are kept verbatim (so
+    // a replay feeds the model the file's exact bits), others are normalised.
+    const n = Math.sqrt(sample.q[0] ** 2 + sample.q[1] ** 2 + sample.q[2] ** 2 + sample.q[3] ** 2);
+    const s: Pose = { p: [...sample.p], q: Math.abs(n - 1) <= 1e-12 ? [...sample.q] : quatNormalize(sample.q) };
     if (!this.last) {
       this.last = s;
       return clonePose(s);

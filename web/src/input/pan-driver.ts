@@ -55,6 +55,9 @@ export class PanDriver {
   private phase = 0;
   private pose: Pose = { p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] };
   private wasAbsolute = false;
+  /** Remaining and total ease-in time for tracked input, s (see easeIn). */
+  private easeLeft = 0;
+  private easeTotal = 0;
 
   constructor(readonly tuning: DriverTuning = DEFAULT_TUNING) {}
 
@@ -73,6 +76,15 @@ export class PanDriver {
     this.shake = 0;
   }
 
+  /**
+   * For the next `seconds` of simulation, tracked input moves the pan gently (slew limits ramp up
+   * from 10 %): when a headset session starts, the hand may be anywhere, and a pan flying there
+   * at full speed would throw the rice out before the user has even looked at it.
+   */
+  easeIn(seconds: number): void {
+    this.easeLeft = this.easeTotal = Math.max(0, seconds);
+  }
+
   /** Advances by dt (one simulation step) toward the control's targets; returns the pose. */
   update(control: PanControl, dt: number): Pose {
     const t = this.tuning;
@@ -81,8 +93,13 @@ export class PanDriver {
     let maxAngle: number;
     if (control.absolute) {
       target = control.absolute;
-      maxDist = t.absMaxSpeed * dt;
-      maxAngle = t.absMaxRate * dt;
+      let k = 1;
+      if (this.easeLeft > 0) {
+        k = 0.1 + 0.9 * (1 - this.easeLeft / this.easeTotal);
+        this.easeLeft = Math.max(0, this.easeLeft - dt);
+      }
+      maxDist = t.absMaxSpeed * k * k * dt;
+      maxAngle = t.absMaxRate * k * k * dt;
       this.wasAbsolute = true;
     } else {
       if (this.wasAbsolute) {

@@ -75,11 +75,11 @@ export class PhoneInput {
     const DME = (target as unknown as { DeviceMotionEvent?: PermissionCtor }).DeviceMotionEvent;
     if (!DOE) return 'This browser has no device orientation sensors.';
     try {
-      if (typeof DOE.requestPermission === 'function') {
-        const r = await DOE.requestPermission();
-        if (r !== 'granted') return 'Motion sensor permission was not granted.';
-      }
-      if (DME && typeof DME.requestPermission === 'function') await DME.requestPermission();
+      // Both prompts are requested synchronously, inside the tap's user activation (iOS refuses
+      // a request made after an await has consumed it).
+      const asks = [DOE, DME].map((C) => (C && typeof C.requestPermission === 'function' ? C.requestPermission() : Promise.resolve('granted' as const)));
+      const [orientation] = await Promise.all(asks);
+      if (orientation !== 'granted') return 'Motion sensor permission was not granted.';
     } catch (err) {
       return `Motion sensor permission failed: ${(err as Error).message}`;
     }

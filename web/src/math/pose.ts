@@ -33,7 +33,8 @@ export function quatConj(q: Quat): Quat {
 
 /** Unit quaternion; a zero one becomes identity, a NaN one stays NaN (so filters can reject it). */
 export function quatNormalize(q: Quat): Quat {
-  const l = Math.hypot(q[0], q[1], q[2], q[3]);
+  // sqrt of the sum of squares (not Math.hypot): the same bits as the model's Quat::normalized.
+  const l = Math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   if (!Number.isFinite(l)) return [Number.NaN, Number.NaN, Number.NaN, Number.NaN];
   if (!(l > 1e-12)) return [...IDENTITY_Q];
   return [q[0] / l, q[1] / l, q[2] / l, q[3] / l];
@@ -53,7 +54,7 @@ export function quatAngle(a: Quat, b: Quat): number {
   return 2 * Math.acos(Math.min(1, d / (Math.hypot(...a) * Math.hypot(...b) || 1)));
 }
 
-/** Normalised linear interpolation along the shorter arc. */
+/** Normalised linear interpolation along the shorter arc (bit-identical to the model's Quat::nlerp). */
 export function quatNlerp(a: Quat, b: Quat, t: number): Quat {
   const dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
   const s = dot < 0 ? -1 : 1;

@@ -27,25 +27,26 @@ export class RecordingPlayer {
     this.filtered = filter.rejected;
   }
 
-  get startTime(): number {
-    return this.samples[0]!.t;
-  }
-
+  /** As the CLI's Recording::duration_s: the last sample's time (times start at 0). */
   get duration(): number {
-    const s = this.samples;
-    return s[s.length - 1]!.t - s[0]!.t;
+    return this.samples[this.samples.length - 1]!.t;
   }
 
-  /** Pose at time t (seconds from the recording's first sample). */
-  sample(t: number): Pose | null {
+  /**
+   * Pose at recording time t, s, as the CLI's Recording::pose_at: clamped to the first/last
+   * sample outside their span. The live replay steps with sample(k·dt) after step k, exactly like
+   * crates/chahan/src/replay.rs, so a live replay feeds the model the same poses as the CLI.
+   */
+  sample(t: number): Pose {
     const s = this.samples;
-    const tt = t + this.startTime;
+    const tt = t;
     if (this.cursor > 0 && s[this.cursor]!.t > tt) this.cursor = 0; // rewound
     while (this.cursor + 1 < s.length && s[this.cursor + 1]!.t <= tt) this.cursor++;
     const a = s[this.cursor]!;
-    const b = s[Math.min(this.cursor + 1, s.length - 1)]!;
-    const span = b.t - a.t;
-    const u = span > 0 ? Math.min(1, Math.max(0, (tt - a.t) / span)) : 0;
+    // Exact samples (and the clamped ends) verbatim, like Recording::pose_at.
+    if (tt <= a.t || this.cursor === s.length - 1) return { p: [...a.p], q: [...a.q] };
+    const b = s[this.cursor + 1]!;
+    const u = (tt - a.t) / (b.t - a.t);
     return { p: vecLerp(a.p, b.p, u), q: quatNlerp(a.q, b.q, u) };
   }
 

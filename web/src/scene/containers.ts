@@ -34,7 +34,8 @@ export function outlineInfo(xz: Float32Array): OutlineInfo {
 /** Materials of the frying pan: brushed aluminium/steel outside, dark non-stick inside. */
 export function panMaterials() {
   return {
-    outside: new THREE.MeshPhysicalMaterial({ color: 0xb9bcc2, metalness: 1, roughness: 0.32, clearcoat: 0.2, side: THREE.DoubleSide }),
+    // Brushed stainless: anisotropic highlights along the circumference.
+    outside: new THREE.MeshPhysicalMaterial({ color: 0xd9dbe0, metalness: 1, roughness: 0.26, anisotropy: 0.6, envMapIntensity: 1.6, side: THREE.DoubleSide }),
     inside: new THREE.MeshPhysicalMaterial({ color: 0x1e1f22, metalness: 0.35, roughness: 0.42, clearcoat: 0.6, clearcoatRoughness: 0.35, side: THREE.DoubleSide }),
     handle: new THREE.MeshStandardMaterial({ color: 0x1a1512, metalness: 0.1, roughness: 0.55 }),
     rivet: new THREE.MeshStandardMaterial({ color: 0xd0d2d6, metalness: 1, roughness: 0.25 }),
@@ -181,23 +182,24 @@ export function buildPlate(shape: BodyShape, heightAboveCounter: number): THREE.
   const H = shape.wallHeightM > 0 ? shape.wallHeightM : 0.015;
   const base = Math.max(0.002, heightAboveCounter);
   if (info.round) {
-    const floorR = R * 0.72;
+    // As the model's plate: a flat floor to (almost) its outline, a low wall of its wall height,
+    // then the glazed rim flange; underneath, a foot ring standing on the counter.
+    const floorR = R * 0.9;
     const pts: [number, number][] = [[0, 0], [floorR, 0]];
-    // The well curves up to the model's wall height at its outline radius...
     for (let k = 1; k <= 8; k++) {
       const u = k / 8;
-      pts.push([floorR + (R - floorR) * u, H * (1 - Math.cos((u * Math.PI) / 2))]);
+      pts.push([floorR + (R - floorR) * Math.sin((u * Math.PI) / 2), H * (1 - Math.cos((u * Math.PI) / 2))]);
     }
-    // ...then the flat rim flange, a rounded edge, and back under to the foot ring.
-    const rim = R + 0.028;
-    pts.push([rim, H + 0.003]);
-    pts.push([rim + 0.002, H + 0.0005]);
-    pts.push([rim, H - 0.003]);
-    pts.push([R * 0.98, H * 0.4 - 0.003]);
-    pts.push([floorR * 0.8, -base * 0.4]);
-    pts.push([floorR * 0.75, -base]);
+    const rim = R + 0.026;
+    pts.push([R + 0.01, H + 0.002]);
+    pts.push([rim, H + 0.004]);
+    pts.push([rim + 0.002, H + 0.0015]);
+    pts.push([rim, H - 0.002]);
+    pts.push([R, H * 0.45 - 0.003]);
+    pts.push([floorR * 0.75, -base * 0.4]);
     pts.push([floorR * 0.7, -base]);
-    pts.push([floorR * 0.68, -base * 0.5]);
+    pts.push([floorR * 0.66, -base]);
+    pts.push([floorR * 0.64, -base * 0.5]);
     pts.push([0, -base * 0.5]);
     const mesh = new THREE.Mesh(lathe(pts, 96), mat);
     mesh.castShadow = mesh.receiveShadow = true;

@@ -27,7 +27,7 @@ export function buildKitchen(tex: KitchenTextures, opts: KitchenOptions): { grou
   const group = new THREE.Group();
   group.name = 'kitchen';
   const W = 1.9;
-  const D = 0.8;
+  const D = 0.92; // covers the model's counter body (z to +0.4) with a margin
   const z0 = -0.45; // back edge (wall)
   const T = 0.04;
   const wood = tex.wood.clone();

@@ -13,22 +13,30 @@
 import * as THREE from 'three';
 import { Body, type ChahanSim } from '../wasm/chahan';
 import { buildPan, buildPlate } from './containers';
-import { GrainInstances } from './grains';
+import type { BodyShape } from '../wasm/chahan';
+import { GrainInstances, type Bounds } from './grains';
+import { outlineInfo } from './containers';
 import { HeightfieldMesh, makeRiceDepthMaterial, makeRiceMaterial } from './heightfield';
 import type { RiceTextures } from './textures';
 
 export interface SimViewOptions {
   grainShadows: boolean;
+  lowPoly: boolean;
 }
 
 class BodyRig {
   readonly group = new THREE.Group();
   readonly field: HeightfieldMesh;
   readonly grains: GrainInstances;
-  constructor(material: THREE.Material, tileM: number, salt: number, grainShadows: boolean) {
+  readonly spacing: number;
+  readonly bounds: Bounds;
+  constructor(material: THREE.Material, tileM: number, shape: BodyShape, salt: number, opts: SimViewOptions) {
+    this.spacing = shape.spacingM;
+    this.bounds = boundsOf(shape);
+    const spacing = this.spacing;
     this.field = new HeightfieldMesh(material, tileM, makeRiceDepthMaterial());
     this.group.add(this.field.mesh);
-    this.grains = new GrainInstances(this.group, 512, salt, grainShadows);
+    this.grains = new GrainInstances(this.group, { nominalDiameter: spacing, orientation: 'rest', salt, castShadow: opts.grainShadows, lowPoly: opts.lowPoly });
   }
   setPose(pose: Float64Array): void {
     this.group.position.set(pose[0]!, pose[1]!, pose[2]!);
@@ -38,6 +46,28 @@ class BodyRig {
     this.field.dispose();
     this.grains.dispose();
   }
+}
+
+/** The inside of a body's walls (none for the counter, whose outline is just its extent). */
+function boundsOf(shape: BodyShape): Bounds {
+  if (!(shape.wallHeightM > 0) || shape.outlineXZ.length < 6) return null;
+  const info = outlineInfo(shape.outlineXZ);
+  if (info.round) {
+    // Inscribed radius of the polygon: the wall is at its edges, not its vertices.
+    const n = shape.outlineXZ.length / 2;
+    return { kind: 'round', radius: info.radius * Math.cos(Math.PI / n) };
+  }
+  let minX = Infinity;
+  let maxX = -Infinity;
+  let minZ = Infinity;
+  let maxZ = -Infinity;
+  for (let i = 0; i < shape.outlineXZ.length; i += 2) {
+    minX = Math.min(minX, shape.outlineXZ[i]!);
+    maxX = Math.max(maxX, shape.outlineXZ[i]!);
+    minZ = Math.min(minZ, shape.outlineXZ[i + 1]!);
+    maxZ = Math.max(maxZ, shape.outlineXZ[i + 1]!);
+  }
+  return { kind: 'box', minX, maxX, minZ, maxZ };
 }
 
 export class SimView {
@@ -55,14 +85,17 @@ export class SimView {
   ) {
     this.root.name = 'sim-view';
     this.material = makeRiceMaterial(tex);
-    this.rigs = [0, 1, 2].map((b) => new BodyRig(this.material, tex.tileM, 100 * b, opts.grainShadows));
+    this.rigs = [Body.Pan, Body.Plate, Body.Counter].map(
+      (b) => new BodyRig(this.material, tex.tileM, sim.shape(b), 100 * b + 1, opts),
+    );
     for (const r of this.rigs) this.root.add(r.group);
     this.panMesh = buildPan(sim.shape(Body.Pan));
     this.rigs[Body.Pan]!.group.add(this.panMesh);
     const platePose = sim.body(Body.Plate).pose;
     this.plateMesh = buildPlate(sim.shape(Body.Plate), platePose[1]!);
     this.rigs[Body.Plate]!.group.add(this.plateMesh);
-    this.ff = new GrainInstances(this.root, 1024, 999, opts.grainShadows);
+    // Free-fall particles leave the pan: same size class as the pan's particles, tumbling.
+    this.ff = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'tumble', salt: 999, castShadow: opts.grainShadows, lowPoly: opts.lowPoly }, 1024);
     this.update();
   }
 
@@ -72,10 +105,10 @@ export class SimView {
       const rig = this.rigs[b]!;
       rig.setPose(frame.pose);
       rig.field.update(frame);
-      rig.grains.update(frame.ep, frame.epCount);
+      rig.grains.update(frame.ep, frame.epCount, 'position', rig.spacing, rig.bounds);
     }
     const ff = this.sim.freeFall();
-    this.ff.update(ff.data, ff.count);
+    this.ff.update(ff.data, ff.count, 'index', 0);
   }
 
   /** The pan rig (follows the pan's pose), e.g. to attach a label or the XR controller model. */

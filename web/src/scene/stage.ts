@@ -17,6 +17,8 @@ export type Quality = 'high' | 'low';
 export interface StageOptions {
   quality: Quality;
   canvasParent: HTMLElement;
+  /** Camera position and target in the sim frame (x, y, z, tx, ty, tz), e.g. from ?cam=. */
+  camera?: number[];
 }
 
 export class Stage {
@@ -28,11 +30,12 @@ export class Stage {
   constructor(readonly opts: StageOptions) {
     const low = opts.quality === 'low';
     this.renderer = new THREE.WebGLRenderer({ antialias: !low, powerPreference: 'high-performance', preserveDrawingBuffer: false });
-    this.renderer.setPixelRatio(low ? 1 : Math.min(window.devicePixelRatio || 1, 2));
+    // Low quality renders at half resolution: software rasterisers are fill-rate bound.
+    this.renderer.setPixelRatio(low ? 0.5 : Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.setSize(window.innerWidth, window.innerHeight);
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     this.renderer.toneMapping = THREE.ACESFilmicToneMapping;
-    this.renderer.toneMappingExposure = 1.0;
+    this.renderer.toneMappingExposure = 0.9;
     this.renderer.shadowMap.enabled = true;
     // three r187 removed PCFSoftShadowMap: PCFShadowMap is now the soft (Vogel-disk) filter,
     // its softness set per light by shadow.radius.
@@ -48,9 +51,14 @@ export class Stage {
     this.camera = new THREE.PerspectiveCamera(45, window.innerWidth / window.innerHeight, 0.02, 30);
     const [rx, ry, rz] = SIM_ROOT_IN_ROOM.p;
     // The user's side: in front of the counter, looking down into the pan and over to the plate.
-    this.camera.position.set(rx + 0.08, ry + 0.5, rz + 0.62);
+    this.camera.position.set(rx + 0.1, ry + 0.6, rz + 0.74);
     this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.target.set(rx + 0.13, ry + 0.05, rz);
+    this.controls.target.set(rx + 0.13, ry + 0.08, rz);
+    const c = opts.camera;
+    if (c && c.length === 6 && c.every(Number.isFinite)) {
+      this.camera.position.set(rx + c[0]!, ry + c[1]!, rz + c[2]!);
+      this.controls.target.set(rx + c[3]!, ry + c[4]!, rz + c[5]!);
+    }
     // Left button/one finger tilt the pan (PointerInput); the camera uses the others.
     this.controls.mouseButtons = { LEFT: null, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.ROTATE };
     this.controls.touches = { ONE: null, TWO: THREE.TOUCH.DOLLY_ROTATE };
@@ -80,6 +88,11 @@ export class Stage {
     const size = r.getSize(new THREE.Vector2());
     const w = Math.floor(size.x / scenes.length);
     const aspect = this.camera.aspect;
+    const fov = this.camera.fov;
+    // A half-width view would cut off the pan and plate: widen the vertical field of view so
+    // that most of the full view's horizontal extent stays visible.
+    const tanHalf = Math.tan(THREE.MathUtils.degToRad(fov / 2)) * Math.min(1.6, aspect / (w / size.y));
+    this.camera.fov = THREE.MathUtils.radToDeg(2 * Math.atan(tanHalf));
     this.camera.aspect = w / size.y;
     this.camera.updateProjectionMatrix();
     r.setScissorTest(true);
@@ -90,6 +103,7 @@ export class Stage {
     });
     r.setScissorTest(false);
     r.setViewport(0, 0, size.x, size.y);
+    this.camera.fov = fov;
     this.camera.aspect = aspect;
     this.camera.updateProjectionMatrix();
   }

@@ -17,12 +17,18 @@ export interface AdvanceResult {
   dropped: number;
 }
 
+/** Wall-clock budget for the steps of one frame, ms: a slow model (a 100 000-point lattice)
+ * must not stall rendering and input; the time it could not simulate is dropped. */
+export const STEP_BUDGET_MS = 40;
+
 export class FixedStepper {
   private acc = 0;
 
   constructor(
     readonly dt = SIM_DT,
     readonly maxSubsteps = MAX_SUBSTEPS,
+    readonly budgetMs = STEP_BUDGET_MS,
+    private readonly clock: () => number = () => performance.now(),
   ) {}
 
   reset(): void {
@@ -39,11 +45,13 @@ export class FixedStepper {
     }
     this.acc += fdt;
     let steps = 0;
+    const start = this.clock();
     // The small epsilon keeps a frame of exactly k·dt from leaving k−1 steps plus a sliver.
     while (this.acc + 1e-9 >= this.dt && steps < this.maxSubsteps) {
       step(this.dt);
       this.acc -= this.dt;
       steps++;
+      if (this.clock() - start > this.budgetMs) break;
     }
     if (this.acc >= this.dt) {
       dropped += this.acc - (this.acc % this.dt);

@@ -39,12 +39,13 @@ export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
   sim.add(settings, 'riceML', 100, 1500, 10).name('rice (mL)').onFinishChange(cb.rebuild);
   sim.add(settings, 'seed', 0, 9999, 1).name('seed').onFinishChange(cb.rebuild);
   const params = gui.addFolder('Rice');
-  params.add(settings, 'reposeDeg', 10, 60, 0.5).name('angle of repose (°)').onChange(cb.params);
-  params.add(settings, 'muStatic', 0, 1.5, 0.01).name('friction μs (floor)').onChange(cb.params);
-  params.add(settings, 'muKinetic', 0, 1.5, 0.01).name('friction μk (floor)').onChange(cb.params);
+  // listen(): the model may adjust a value (it keeps μk ≤ μs); the panel shows what it uses.
+  params.add(settings, 'reposeDeg', 10, 60, 0.5).name('angle of repose (°)').onChange(cb.params).listen();
+  params.add(settings, 'muStatic', 0, 1.5, 0.01).name('friction μs (floor)').onChange(cb.params).listen();
+  params.add(settings, 'muKinetic', 0, 1.5, 0.01).name('friction μk (floor)').onChange(cb.params).listen();
   const view = gui.addFolder('View');
   view.add(settings, 'shadows').name('shadows').onChange(cb.shadows);
   gui.add({ reset: cb.reset }, 'reset').name('reset rice (R level pan)');
-  if (window.innerWidth < 700) gui.close();
+  if (window.innerWidth < 1100 || window.innerHeight < 700) gui.close();
   return gui;
 }

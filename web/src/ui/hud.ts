@@ -63,7 +63,7 @@ export class Hud {
     this.cells.set('model', this.root.querySelector('.sub') as HTMLElement);
     const help = h(
       'details',
-      { id: 'help', open: window.innerWidth > 700 },
+      { id: 'help', open: window.innerWidth > 1100 && window.innerHeight > 760 },
       h('summary', {}, 'Controls'),
       h(
         'table',

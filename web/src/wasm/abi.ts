@@ -52,6 +52,7 @@ export interface ChahanExports {
   chahan_last_create_error_len(): number;
   chahan_sim_free(sim: Ptr): void;
   chahan_sim_reset(sim: Ptr, seed: number): number;
+  chahan_sim_heap_mound(sim: Ptr, radiusM: number): number;
   chahan_sim_set_param(sim: Ptr, param: number, value: number): number;
   chahan_sim_get_param(sim: Ptr, param: number): number;
   chahan_sim_step(
@@ -108,6 +109,7 @@ export const REQUIRED_EXPORTS: readonly (keyof ChahanExports)[] = [
   'chahan_last_create_error_len',
   'chahan_sim_free',
   'chahan_sim_reset',
+  'chahan_sim_heap_mound',
   'chahan_sim_set_param',
   'chahan_sim_get_param',
   'chahan_sim_step',

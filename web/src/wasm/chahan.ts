@@ -298,6 +298,11 @@ export class ChahanSim {
     this.check(this.e.chahan_sim_reset(this.h(), seed >>> 0), 'reset');
   }
 
+  /** Heaps the serving into a low mound of `radiusM` in the middle, as rice tipped into a pan. */
+  heapMound(radiusM: number): void {
+    this.check(this.e.chahan_sim_heap_mound(this.h(), radiusM), 'heap_mound');
+  }
+
   setParam(param: Param, value: number): void {
     this.check(this.e.chahan_sim_set_param(this.h(), param, value), 'set_param');
   }
