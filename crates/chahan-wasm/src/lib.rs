@@ -127,7 +127,7 @@ pub fn config(
         return Err(format!("lattice parameter {lattice_param} is not finite"));
     }
     let lattice = match lattice_kind {
-        0 if lattice_param >= 1.0 && lattice_param <= 4000.0 && lattice_param.fract() == 0.0 => {
+        0 if (1.0..=4000.0).contains(&lattice_param) && lattice_param.fract() == 0.0 => {
             LatticeSpec::Ring {
                 rings: lattice_param as u32,
             }
