@@ -314,22 +314,43 @@ pub fn resampled_steps(points: usize, w: Window) -> (u64, u64) {
 pub const RELAX_MAX_SWEEPS: u32 = 4000;
 
 /// Relaxes the pan's heights with the repose collapse under the pan's force (at rest) until a
-/// sweep moves nothing, at most `max_sweeps` sweeps; returns the sweeps run. The relaxed
-/// heights become the pan's (`set_pan_heights`: the plate, counter and air are emptied).
+/// sweep moves nothing, at most `max_sweeps` sweeps, pouring what stands above the spill
+/// boundary `K` over it (as the step does), and returns the sweeps run. The relaxed heights
+/// become the pan's (`set_pan_heights`: the plate, counter and air are emptied), so the rest
+/// window starts with the rice at rest below `K`.
 pub fn relax(sim: &mut Simulation, max_sweeps: u32) -> u32 {
     let p = sim.config().params.clone();
-    let lattice = &sim.pan().lattice;
-    let mut h = sim.pan().height_m.clone();
+    let pan = sim.pan();
+    let lattice = &pan.lattice;
+    let force = sim.motion().origin_force_pan_m_s2;
+    let a = spill_boundary::boundary_a(&pan.container, force, p.repose_angle_rad);
+    let mut boundary = vec![0.0; lattice.len()];
+    spill_boundary::spill_boundary(
+        &pan.container,
+        lattice,
+        &a,
+        p.repose_angle_rad,
+        &mut boundary,
+    );
+    let mut h = pan.height_m.clone();
+    let mut carry = vec![0.0; lattice.len()];
+    spill_boundary::spill(lattice, &mut h, &boundary, &mut carry);
+    let mut poured = vec![0.0; lattice.len()];
     let stats = repose_collapse::collapse(
         lattice,
         &mut h,
-        sim.motion().origin_force_pan_m_s2,
+        force,
         p.repose_angle_rad,
         p.collapse_tolerance_fraction * lattice.spacing_m,
         max_sweeps,
         None,
-        None,
+        Some(repose_collapse::Overflow {
+            boundary_m: &boundary,
+            spilled_m3: &mut poured,
+            cell_area_m2: lattice.cell_area_m2,
+        }),
     );
+    spill_boundary::spill(lattice, &mut h, &boundary, &mut carry);
     sim.set_pan_heights(&h).expect("relaxed heights are valid");
     stats.sweeps_run
 }
