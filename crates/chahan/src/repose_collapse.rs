@@ -122,16 +122,18 @@ pub fn collapse(
             if over <= tolerance_m * 0.5 {
                 continue;
             }
-            if over > worst {
-                worst = over; // worst.max(over): both finite, over > 0
-            }
             let (from, to, sign) = if drop > 0.0 {
                 (i, j, 1.0)
             } else {
                 (j, i, -1.0)
             };
             if height_m[from] <= 0.0 {
-                continue; // bare floor steeper than θ: nothing to move (δ would clamp to 0)
+                // Bare floor steeper than θ: nothing to move, so it does not count against
+                // convergence (past the angle of repose the tilted floor itself is that steep).
+                continue;
+            }
+            if over > worst {
+                worst = over; // worst.max(over): both finite, over > 0
             }
             // Moving δ from `from` to `to` changes u by 2δ·sign; find the u' at the limit.
             let u_target =
