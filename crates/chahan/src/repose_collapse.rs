@@ -196,6 +196,27 @@ fn non_negative(x: f64) -> f64 {
     }
 }
 
+/// Lets rice that landed on a resting body (plate, counter) settle at its angle of repose under
+/// plain gravity, if anything landed since it last settled (`heap.disturbed`).
+pub fn settle_landed(heap: &mut crate::heap::Heap, params: &crate::params::Params) {
+    if !heap.disturbed {
+        return;
+    }
+    let down = Vec3::new(0.0, -params.gravity_m_s2, 0.0);
+    let tol = params.collapse_tolerance_fraction * heap.lattice.spacing_m;
+    let c = collapse(
+        &heap.lattice,
+        &mut heap.height_m,
+        down,
+        params.repose_angle_rad,
+        tol,
+        params.collapse_max_sweeps,
+        None,
+        None,
+    );
+    heap.disturbed = c.residual_m > tol;
+}
+
 /// The height difference `u'` nearest to `u` on the side `sign` (u grows for +1) at which the
 /// segment `(d, u')` stands exactly at the angle of repose: a root of
 /// `(c² − sin²θ) u² + 2ac u + a² − sin²θ d² = 0` whose drop `a + c u'` keeps its sign.

@@ -706,23 +706,8 @@ impl Simulation {
 
     fn settle_landed(&mut self) {
         let p = &self.config.params;
-        let down = Vec3::new(0.0, -p.gravity_m_s2, 0.0);
-        for heap in [&mut self.plate, &mut self.counter] {
-            if heap.disturbed {
-                let tol = p.collapse_tolerance_fraction * heap.lattice.spacing_m;
-                let c = repose_collapse::collapse(
-                    &heap.lattice,
-                    &mut heap.height_m,
-                    down,
-                    p.repose_angle_rad,
-                    tol,
-                    p.collapse_max_sweeps,
-                    None,
-                    None,
-                );
-                heap.disturbed = c.residual_m > tol;
-            }
-        }
+        repose_collapse::settle_landed(&mut self.plate, p);
+        repose_collapse::settle_landed(&mut self.counter, p);
     }
 
     fn draw(&mut self) {

@@ -664,22 +664,8 @@ impl StageBench {
             }
             // The plate's and the counter's settling and drawing: a fixed cost per step.
             "landed_heaps" => {
-                let down = Vec3::new(0.0, -p.gravity_m_s2, 0.0);
                 for (k, heap) in [&mut self.plate, &mut self.counter].into_iter().enumerate() {
-                    if heap.disturbed {
-                        let tol = p.collapse_tolerance_fraction * heap.lattice.spacing_m;
-                        let c = repose_collapse::collapse(
-                            &heap.lattice,
-                            &mut heap.height_m,
-                            down,
-                            p.repose_angle_rad,
-                            tol,
-                            p.collapse_max_sweeps,
-                            None,
-                            None,
-                        );
-                        heap.disturbed = c.residual_m > tol;
-                    }
+                    repose_collapse::settle_landed(heap, p);
                     let s = DrawSettings {
                         seed: SEED,
                         stream: self.step_index.wrapping_mul(4) + 1 + k as u64,
