@@ -72,6 +72,14 @@ pub struct Params {
     /// Upper bound on relaxation sweeps of [`crate::repose_collapse::collapse`] (the
     /// convergence solve that puts a state at rest at once; the step uses the flow below).
     pub collapse_max_sweeps: u32,
+    /// Most Gauss–Seidel sweeps of the push's pile limit in one step
+    /// (`repose_collapse::limit_pile`: the wall stops the pushed group at once). A fixed,
+    /// small bound so that a pushed step costs about what any flowing step costs: with the
+    /// collapse's 48 the pushed steps were the slowest of a spilling tilt, 3–5× the mean
+    /// (issue 8). Every shipped recording on 331, 2107 and ≈ 10⁴ points gives the same bits
+    /// with 12 as with 48 (the later sweeps moved nothing); 6 is too few (the wall pile at 55°
+    /// then stands at 32°, tests/repose_collapse.rs).
+    pub pile_limit_sweeps: u32,
     /// Depth-averaged speed of the avalanching surface layer of the repose collapse, m/s
     /// (`repose_collapse::flow`). Pouliquen's flow rule (1999, "Scaling laws in granular
     /// flows down rough inclined planes", Phys. Fluids 11), `ū = β √(g h) · h / h_stop` with
@@ -125,6 +133,7 @@ impl Default for Params {
             stillness_fraction: 0.02,
             collapse_tolerance_fraction: 1e-3,
             collapse_max_sweeps: 48,
+            pile_limit_sweeps: 12,
             avalanche_speed_m_s: 0.15,
             flow_depth_m: 0.005,
             flow_pass_rate_hz: 480.0,
@@ -184,6 +193,12 @@ impl Params {
         check(
             "collapse_max_sweeps",
             self.collapse_max_sweeps as f64,
+            1.0,
+            10_000.0,
+        )?;
+        check(
+            "pile_limit_sweeps",
+            self.pile_limit_sweeps as f64,
             1.0,
             10_000.0,
         )?;

@@ -315,10 +315,33 @@ pub fn flow(
     stats
 }
 
-/// The pile limit on its own, to convergence (at most `max_sweeps` alternating Gauss–Seidel
-/// sweeps): the wall stops the pushed rice at once, so a pushed group never piles up towards
-/// the wall ahead more steeply than the limit. Returns the height moved (m) and the largest
-/// excess left (m). The rice sent back stops at the tool's [`Ceiling`].
+/// The push's pile limit as a stage of its own (the step runs it before [`flow`], so that a
+/// step whose push the wall holds skips the flow on heights it then undoes): `max_sweeps`
+/// alternating Gauss–Seidel sweeps at most (`Params::pile_limit_sweeps`, a fixed cost per
+/// step), under the same guards as the flow (no force, or the pan on its side: nothing).
+/// Returns the volume sent back (m³) and the largest excess left (m).
+#[allow(clippy::too_many_arguments)] // the stage's inputs, each named at the call
+pub fn limit_pile(
+    lattice: &Lattice,
+    height_m: &mut [f64],
+    force: Vec3,
+    pile: PileLimit<'_>,
+    tolerance_m: f64,
+    max_sweeps: u32,
+    ceiling: Option<Ceiling<'_>>,
+) -> (f64, f64) {
+    let f_len = force.length();
+    if f_len <= 0.0 || -(force * (1.0 / f_len)).y < 0.05 {
+        return (0.0, 0.0); // as in `flow`: no down, or the pan on its side
+    }
+    let (moved, worst) = pile_limit(lattice, height_m, pile, tolerance_m, max_sweeps, ceiling);
+    (moved * lattice.cell_area_m2, worst)
+}
+
+/// The pile limit (at most `max_sweeps` alternating Gauss–Seidel sweeps): the wall stops the
+/// pushed rice at once, so a pushed group does not pile up towards the wall ahead more
+/// steeply than the limit. Returns the height moved (m) and the largest excess left (m). The
+/// rice sent back stops at the tool's [`Ceiling`].
 fn pile_limit(
     lattice: &Lattice,
     height_m: &mut [f64],
@@ -332,6 +355,7 @@ fn pile_limit(
     let n = lattice.pairs.len();
     for sweep in 0..max_sweeps {
         worst = 0.0;
+        let mut changed = false;
         let forward = sweep % 2 == 0;
         for k in 0..n {
             let k = if forward { k } else { n - 1 - k };
@@ -355,9 +379,12 @@ fn pile_limit(
                 height_m[back] += delta;
                 moved += delta;
                 worst = worst.max(over);
+                changed |= delta != 0.0;
             }
         }
-        if worst <= tolerance_m {
+        // A sweep that moved nothing would repeat itself exactly (a pair held at the limit by
+        // an empty front or a full ceiling still counts in `worst`): stop.
+        if worst <= tolerance_m || !changed {
             break;
         }
     }

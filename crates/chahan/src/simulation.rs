@@ -522,9 +522,22 @@ impl Simulation {
         self.tool_enter(dt_s);
         // The repose collapse is our extension: neither the printed model nor reference [14]'s.
         if self.config.model == Model::Thesis {
-            let slope = sliding::pile_slope(&p, force);
-            let pile = pushed.map(|(s, _)| (s.direction, slope));
-            let collapse = self.collapse_pan(self.flow_force_m_s2, pile, spills);
+            // The push's pile limit first: where the wall holds the group, the step is undone
+            // (`stop_at_wall`), so the flow runs once, on the heights before the push.
+            let pile_moved_m3 = match pushed {
+                Some((surface, _)) => {
+                    self.limit_pile(surface.direction, sliding::pile_slope(&p, force))
+                }
+                None => 0.0,
+            };
+            let held_by_wall =
+                pushed.is_some_and(|(_, added)| sliding::held_by_pile(pile_moved_m3, added));
+            let mut collapse = if held_by_wall {
+                repose_collapse::CollapseStats::default()
+            } else {
+                self.collapse_pan(self.flow_force_m_s2, spills)
+            };
+            collapse.pile_moved_m3 = pile_moved_m3;
             self.stats.collapse_sweeps = collapse.sweeps;
             if let Some((surface, added)) = pushed {
                 let held = self.slide.stop_at_wall(
@@ -614,20 +627,30 @@ impl Simulation {
         });
     }
 
-    /// Runs the repose collapse on the pan, pouring over the spill boundary into
-    /// `overflow_m3` when `spills`, with the pile limit (push direction, slope) while pushed.
-    fn collapse_pan(
-        &mut self,
-        force: Vec3,
-        pile: Option<([f64; 2], f64)>,
-        spills: bool,
-    ) -> repose_collapse::CollapseStats {
+    /// The push's pile limit on the pan (push direction, slope: `sliding::pile_slope`), against
+    /// the heights before the push; returns the volume it sent back, m³.
+    fn limit_pile(&mut self, direction: [f64; 2], slope: f64) -> f64 {
         let p = &self.config.params;
-        let pile = pile.map(|(direction, slope)| repose_collapse::PileLimit {
-            direction,
-            slope,
-            before_m: &self.pan.previous_height_m,
-        });
+        repose_collapse::limit_pile(
+            &self.pan.lattice,
+            &mut self.pan.height_m,
+            self.flow_force_m_s2,
+            repose_collapse::PileLimit {
+                direction,
+                slope,
+                before_m: &self.pan.previous_height_m,
+            },
+            p.collapse_tolerance_fraction * self.pan.lattice.spacing_m,
+            p.pile_limit_sweeps,
+            self.tool.as_ref().and_then(Tool::pan_ceiling),
+        )
+        .0
+    }
+
+    /// Runs the repose collapse on the pan, pouring over the spill boundary into
+    /// `overflow_m3` when `spills`.
+    fn collapse_pan(&mut self, force: Vec3, spills: bool) -> repose_collapse::CollapseStats {
+        let p = &self.config.params;
         let tol = p.collapse_tolerance_fraction * self.pan.lattice.spacing_m;
         self.overflow_m3.iter_mut().for_each(|o| *o = 0.0);
         let overflow = spills.then(|| repose_collapse::Overflow {
@@ -642,8 +665,8 @@ impl Simulation {
             p.repose_angle_rad,
             tol,
             p.flow_rate(self.step_dt_s),
-            pile,
-            p.collapse_max_sweeps,
+            None,
+            0,
             overflow,
             self.tool.as_ref().and_then(Tool::pan_ceiling),
             &mut self.pan_flow,
@@ -656,7 +679,7 @@ impl Simulation {
         self.pan
             .height_m
             .copy_from_slice(&self.pan.previous_height_m);
-        self.stats.collapse_sweeps += self.collapse_pan(self.flow_force_m_s2, None, spills).sweeps;
+        self.stats.collapse_sweeps += self.collapse_pan(self.flow_force_m_s2, spills).sweeps;
     }
 
     /// The equations as printed: `a` from 2.6–2.11 with all wall contact, `b` from 2.12.

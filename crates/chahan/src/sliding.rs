@@ -32,6 +32,13 @@ pub const REST_SHIFT_FRACTION: f64 = 0.1;
 /// of the volume the push added: most of what the push brings then flows back at once.
 pub const HELD_PILE_FRACTION: f64 = 0.5;
 
+/// The wall holds the pushed group: the pile limit sent back at least
+/// [`HELD_PILE_FRACTION`] of the `added_m3` the push brought (m³ both). Known as soon as the
+/// pile limit has run, so a held step need not run the flow on heights it will undo.
+pub fn held_by_pile(pile_moved_m3: f64, added_m3: f64) -> bool {
+    pile_moved_m3 >= HELD_PILE_FRACTION * added_m3
+}
+
 /// Largest `β − θ` counted in the pile slope `tan(β − θ)`, rad (≈ 80°): keeps the tangent
 /// finite as the pan turns past vertical; a slope of tan 80° ≈ 5.7 already lets the push pile
 /// rice as steeply as the lattice can hold it.
@@ -194,7 +201,7 @@ impl Sliding {
         let wanted = stats.centroid_shift_m; // what the surface alone would have moved
         stats.centroid_shift_m = shift;
         // The wall holds the group once the pile limit sends back most of what the push brings.
-        let held = collapse.pile_moved_m3 >= HELD_PILE_FRACTION * added_m3;
+        let held = held_by_pile(collapse.pile_moved_m3, added_m3);
         if shift > REST_SHIFT_FRACTION * wanted && !held {
             return false;
         }
