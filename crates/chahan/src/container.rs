@@ -94,7 +94,18 @@ pub struct Container {
     /// Wall height `K_S`, m.
     wall_height_m: f64,
     area_m2: f64,
+    /// A quick answer for [`Container::contains`]: the vertex centroid (x, z), m, and squared
+    /// radii (m²) about it of a disc inside the floor and one around it, a hair inside the inscribed
+    /// circle and outside the circumscribed one, so that rounding at their edges is left to
+    /// the exact test over every edge (a particle asks twice a step; the pan has 64 edges).
+    quick_centre: [f64; 2],
+    quick_inner2_m2: f64,
+    quick_outer2_m2: f64,
 }
+
+/// Relative margin of the quick discs of [`Container::contains`] (on the squared radius):
+/// far above the rounding of an edge distance (≈ 1e-16 m), far below any lattice spacing.
+const QUICK_DISC_MARGIN: f64 = 1e-9;
 
 impl Container {
     /// Builds a container from floor vertices (x, z) in m (either orientation) and a wall
@@ -161,12 +172,26 @@ impl Container {
                 }
             })
             .collect();
-        Ok(Container {
+        let mut container = Container {
             vertices: verts,
             edges,
             wall_height_m,
             area_m2: area2.abs() * 0.5,
-        })
+            quick_centre: [0.0, 0.0],
+            quick_inner2_m2: 0.0,
+            quick_outer2_m2: f64::INFINITY,
+        };
+        let centre = container.centre();
+        container.quick_centre = centre;
+        let inner = container.inradius_m().max(0.0);
+        let outer2 = container
+            .vertices
+            .iter()
+            .map(|v| (v[0] - centre[0]).powi(2) + (v[1] - centre[1]).powi(2))
+            .fold(0.0, f64::max);
+        container.quick_inner2_m2 = inner * inner * (1.0 - QUICK_DISC_MARGIN);
+        container.quick_outer2_m2 = outer2 * (1.0 + QUICK_DISC_MARGIN);
+        Ok(container)
     }
 
     /// The thesis's frying pan (4.1): diameter 0.325 m, wall 0.064 m, as a 64-gon whose
@@ -249,7 +274,15 @@ impl Container {
         best.0
     }
     pub fn contains(&self, x: f64, z: f64) -> bool {
-        self.inside_distance(x, z) >= 0.0
+        let [cx, cz] = self.quick_centre;
+        let r2 = (x - cx) * (x - cx) + (z - cz) * (z - cz);
+        if r2 < self.quick_inner2_m2 {
+            true // inside the inscribed disc
+        } else if r2 > self.quick_outer2_m2 {
+            false // outside the circumscribed one
+        } else {
+            self.inside_distance(x, z) >= 0.0 // between the two, or NaN
+        }
     }
     /// Moves (x, z) inside the floor by at least `margin_m`, along the nearest edges' normals.
     pub fn clamp_inside(&self, x: f64, z: f64, margin_m: f64) -> [f64; 2] {

@@ -95,6 +95,9 @@ pub struct FreeFall {
     /// Where the particles emitted in the last step leave over the rim: (x, z) on the rim, pan
     /// frame, m, and the volume, m³ (for `replay::RimSpread`).
     pub crossings: Vec<[f64; 3]>,
+    /// Particles that landed back in the pan this step: (x, z) pan frame, m, and volume, m³
+    /// (reused between steps).
+    into_pan: Vec<[f64; 3]>,
 }
 
 /// The bodies particles can meet.
@@ -300,7 +303,11 @@ impl FreeFall {
         let mut landed = Landed::default();
         let g = Vec3::new(0.0, -gravity_m_s2, 0.0);
         let pose = motion.pose;
-        let pan_c: Container = bodies.pan.container.clone();
+        // Rice back in the pan is deposited after the loop (in the same order), so that the
+        // pan's container is borrowed, not cloned, while the particles move.
+        let mut into_pan = std::mem::take(&mut self.into_pan);
+        into_pan.clear();
+        let pan_c: &Container = &bodies.pan.container;
         let k_s = pan_c.wall_height_m();
         let mut i = 0;
         while i < self.particles.len() {
@@ -375,7 +382,7 @@ impl FreeFall {
             p.previous_local_m = local;
             if land_in_pan {
                 let v = p.volume_m3;
-                bodies.pan.deposit(local.x, local.z, v);
+                into_pan.push([local.x, local.z, v]);
                 landed.pan_m3 += v;
                 self.particles.swap_remove(i);
                 continue;
@@ -406,6 +413,10 @@ impl FreeFall {
             }
             i += 1;
         }
+        for &[x, z, v] in &into_pan {
+            bodies.pan.deposit(x, z, v);
+        }
+        self.into_pan = into_pan;
         self.render.clear();
         for p in &self.particles {
             self.render.extend_from_slice(&[

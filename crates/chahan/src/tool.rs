@@ -278,47 +278,6 @@ pub struct Transfer {
     pub scooped_m3: f64,
 }
 
-/// A container with the discs inside and around it, for a quick answer to "is (x, z) over
-/// its floor?" before the edge-by-edge test (the round pan has 64 edges, and the tool asks for
-/// each of its ~700 samples several times a step).
-struct QuickContains<'a> {
-    container: &'a Container,
-    centre: [f64; 2],
-    inner2: f64,
-    outer2: f64,
-}
-
-impl<'a> QuickContains<'a> {
-    fn new(container: &'a Container) -> Self {
-        let centre = container.centre();
-        let outer2 = container
-            .vertices()
-            .iter()
-            .map(|v| (v[0] - centre[0]).powi(2) + (v[1] - centre[1]).powi(2))
-            .fold(0.0, f64::max);
-        let inner = container.inradius_m();
-        QuickContains {
-            container,
-            centre,
-            // A hair inside the inscribed circle and outside the circumscribed one: rounding
-            // at the discs' edges is left to the exact test.
-            inner2: inner * inner * (1.0 - 1e-9),
-            outer2: outer2 * (1.0 + 1e-9),
-        }
-    }
-    fn contains(&self, x: f64, z: f64) -> bool {
-        let (dx, dz) = (x - self.centre[0], z - self.centre[1]);
-        let r2 = dx * dx + dz * dz;
-        if r2 < self.inner2 {
-            true
-        } else if r2 > self.outer2 {
-            false
-        } else {
-            self.container.contains(x, z)
-        }
-    }
-}
-
 /// The tool pose moved out of the pan's floor and walls, the plate's floor and the counter.
 /// Returns the pose and whether it had to be moved.
 pub fn clamp_pose(
@@ -333,7 +292,6 @@ pub fn clamp_pose(
     let mut pose = requested;
     let mut moved = false;
     let k_s = pan.wall_height_m();
-    let (pan_q, plate_q) = (QuickContains::new(pan), QuickContains::new(plate));
     for _ in 0..CLAMP_ITERATIONS {
         // Pan: is the tool's carrying face inside the pan's open volume?
         let origin = pan_pose.to_local(pose.position_m);
@@ -347,7 +305,7 @@ pub fn clamp_pose(
             for q in [s.a, s.b] {
                 let w = pose.to_world(q);
                 let l = pan_pose.to_local(w);
-                if pan_q.contains(l.x, l.z) {
+                if pan.contains(l.x, l.z) {
                     if l.y < 0.0 && l.y > -0.05 {
                         lift = lift.max(-l.y);
                     }
@@ -361,7 +319,7 @@ pub fn clamp_pose(
                     }
                 }
                 let pl = plate_pose.to_local(w);
-                if pl.y < 0.0 && plate_q.contains(pl.x, pl.z) {
+                if pl.y < 0.0 && plate.contains(pl.x, pl.z) {
                     plate_lift = plate_lift.max(-pl.y);
                 }
                 if w.y < counter_height_m {
@@ -420,7 +378,6 @@ fn footprint(
     // The previous sample's point: samples lie a few millimetres apart, so the walk from it
     // to the next one's nearest point takes a step or two ([`walk_to_nearest`]).
     let mut hint = usize::MAX;
-    let inside = QuickContains::new(&body.container);
     for s in &shape.samples {
         let la = body_now.to_local(tool_now.to_world(s.a));
         let lb = body_now.to_local(tool_now.to_world(s.b));
@@ -453,7 +410,7 @@ fn footprint(
             } else {
                 (x, z)
             };
-            if !inside.contains(px, pz) {
+            if !body.container.contains(px, pz) {
                 continue;
             }
             let j = if hint == usize::MAX {
