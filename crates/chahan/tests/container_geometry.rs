@@ -116,3 +116,51 @@ fn presets_by_name_are_the_documented_containers() {
         assert!(Container::preset(name).is_none(), "{name:?} accepted");
     }
 }
+
+/// `Container::contains` answers most points from two discs before the edge-by-edge test:
+/// every answer must be the edge test's (`inside_distance ≥ 0`, the definition), on a grid
+/// through the pan, the tray, the dish and the plate, and on rings hugging the inscribed and
+/// circumscribed circles, where the discs hand over to the edges.
+#[test]
+fn quick_floor_test_agrees_with_the_edge_by_edge_test_everywhere() {
+    for c in [
+        Container::round_pan(),
+        Container::square_tray(),
+        Container::baking_dish(),
+        Container::plate(),
+    ] {
+        let exact = |x: f64, z: f64| c.inside_distance(x, z) >= 0.0;
+        let [cx, cz] = c.centre();
+        let outer = c
+            .vertices()
+            .iter()
+            .map(|v| libm::hypot(v[0] - cx, v[1] - cz))
+            .fold(0.0, f64::max);
+        let inner = c.inradius_m();
+        let mut checked = (0, 0);
+        let n = 301;
+        for a in 0..n {
+            for b in 0..n {
+                let x = cx + outer * 1.2 * (2.0 * a as f64 / (n - 1) as f64 - 1.0);
+                let z = cz + outer * 1.2 * (2.0 * b as f64 / (n - 1) as f64 - 1.0);
+                assert_eq!(c.contains(x, z), exact(x, z), "({x}, {z})");
+                checked.0 += exact(x, z) as usize;
+                checked.1 += 1;
+            }
+        }
+        for r in [1.0 - 1e-12, 1.0, 1.0 + 1e-12]
+            .into_iter()
+            .flat_map(|f| [inner * f, outer * f])
+        {
+            for k in 0..720 {
+                let t = k as f64 * std::f64::consts::TAU / 720.0;
+                let (x, z) = (cx + r * t.cos(), cz + r * t.sin());
+                assert_eq!(c.contains(x, z), exact(x, z), "r {r}, ({x}, {z})");
+            }
+        }
+        assert!(
+            checked.0 > 0 && checked.0 < checked.1,
+            "the grid straddles the floor"
+        );
+    }
+}
