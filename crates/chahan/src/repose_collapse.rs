@@ -223,7 +223,7 @@ pub fn flow(
                 let over = drop.abs() - (sin2 * (d2 + u * u)).sqrt();
                 let (from_h, sign) = if drop > 0.0 { (hi, 1.0) } else { (hj, -1.0) };
                 if over > tolerance_m * 0.5 && from_h > 0.0 {
-                    worst = worst.max(over);
+                    worst = larger(worst, over);
                     let u_target = limit_root(a, c, sin2, d2, u, sign)
                         .unwrap_or_else(|| u + sign * over / rise);
                     let to_rest = 0.5 * (u_target - u) * sign; // δ*: the pair at θ
@@ -369,16 +369,16 @@ fn pile_limit(
                 (j, i, -ahead)
             };
             let had = pl.before_m[front] - pl.before_m[back];
-            let over = height_m[front] - height_m[back] - had.max(pl.slope * dist);
+            let over = height_m[front] - height_m[back] - larger(had, pl.slope * dist);
             if over > tolerance_m * 0.5 {
-                let mut delta = (0.5 * over).min(height_m[front]);
+                let mut delta = smaller(0.5 * over, height_m[front]);
                 if let Some(cl) = ceiling {
-                    delta = delta.min(non_negative(cl.height_m[back] - height_m[back]));
+                    delta = smaller(delta, non_negative(cl.height_m[back] - height_m[back]));
                 }
                 height_m[front] -= delta;
                 height_m[back] += delta;
                 moved += delta;
-                worst = worst.max(over);
+                worst = larger(worst, over);
                 changed |= delta != 0.0;
             }
         }
@@ -529,6 +529,28 @@ pub fn collapse(
         }
     }
     stats
+}
+
+/// `a.max(b)` and `a.min(b)` for the finite, never −0 values of the hot loops here: a
+/// compare and select, which WebAssembly runs inline where `f64::max` / `f64::min` become
+/// calls to `fmax` / `fmin` (once per pair and sweep in the pile limit). The same bits: the
+/// two differ only for NaN or for +0 against −0.
+#[inline]
+fn larger(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline]
+fn smaller(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 /// `x.max(0.0)` for the heights and boundaries here (never NaN, never −0): a compare, which
