@@ -237,41 +237,133 @@ mod tests {
         Vec3::new(9.81 * s, -9.81 * c, 0.0)
     }
 
-    /// Rice piled against the +x wall, and the same pile thinned at its uphill edge and
-    /// thickened at the wall, so that its centroid lies further along +x.
-    fn piled(l: &Lattice) -> (Vec<f64>, Vec<f64>) {
-        let h: Vec<f64> = (0..l.len())
-            .map(|i| if l.x[i] > 0.08 { 0.02 } else { 0.0 })
-            .collect();
-        let mut moved = h.clone();
-        for i in 0..l.len() {
-            if l.x[i] > 0.08 && l.x[i] < 0.1 {
-                moved[i] -= 0.005;
-            } else if l.x[i] > 0.14 {
-                moved[i] += 0.005 * 0.5;
+    /// A step against the wall for `stop_at_wall` to judge: the push and the collapse took
+    /// the rice from the heights `h` (moments `before`) to `moved` under `force`.
+    struct WallStep {
+        lattice: Lattice,
+        h: Vec<f64>,
+        moved: Vec<f64>,
+        before: GroupMoments,
+        force: Vec3,
+    }
+
+    impl WallStep {
+        fn new(lattice: Lattice, h: Vec<f64>, moved: Vec<f64>, force: Vec3) -> Self {
+            let before = deformation_surface::moments(&lattice, &h);
+            WallStep {
+                lattice,
+                h,
+                moved,
+                before,
+                force,
             }
         }
-        (h, moved)
-    }
 
-    /// A sliding group, as `surface` leaves it after one step at 30°.
-    fn sliding_at(l: &Lattice, h: &[f64], force: Vec3) -> (Sliding, Surface, f64, StepStats) {
-        let mut s = Sliding::default();
-        let mut stats = StepStats::default();
-        let g = deformation_surface::moments(l, h);
-        let p = Params::default();
-        let (surface, added) = s
-            .surface(l, h, &g, force, 1.0 / 120.0, &p, 0.0, &mut stats)
-            .expect("a 30° tilt slides the group");
-        assert!(!s.is_still());
-        (s, surface, added, stats)
-    }
-
-    fn collapse(pile_moved_m3: f64) -> CollapseStats {
-        CollapseStats {
-            pile_moved_m3,
-            ..Default::default()
+        /// Rice piled against the +x wall of a pan tilted 30° towards it, and the same pile
+        /// thinned at its uphill edge and thickened at the wall, so that its centroid lies
+        /// further along +x.
+        fn piled() -> Self {
+            let l = pan();
+            let h: Vec<f64> = (0..l.len())
+                .map(|i| if l.x[i] > 0.08 { 0.02 } else { 0.0 })
+                .collect();
+            let mut moved = h.clone();
+            for i in 0..l.len() {
+                if l.x[i] > 0.08 && l.x[i] < 0.1 {
+                    moved[i] -= 0.005;
+                } else if l.x[i] > 0.14 {
+                    moved[i] += 0.005 * 0.5;
+                }
+            }
+            WallStep::new(l, h, moved, tilted(30.0))
         }
+
+        /// How far the step moved the centroid along +x.
+        fn shift_x(&self) -> f64 {
+            deformation_surface::moments(&self.lattice, &self.moved).centroid_m[0]
+                - self.before.centroid_m[0]
+        }
+
+        /// A sliding group, as `surface` leaves it after one step from `h` (from rest).
+        fn sliding(&self) -> (Sliding, Surface, f64, StepStats) {
+            let mut s = Sliding::default();
+            let mut stats = StepStats::default();
+            let (surface, added) = s
+                .surface(
+                    &self.lattice,
+                    &self.h,
+                    &self.before,
+                    self.force,
+                    1.0 / 120.0,
+                    &Params::default(),
+                    0.0,
+                    &mut stats,
+                )
+                .expect("a 30° tilt slides the group");
+            assert!(!s.is_still());
+            (s, surface, added, stats)
+        }
+
+        /// Whether the group `s`, whose `surface` added `added_m3` this step, rests against
+        /// the wall once the collapse's pile limit has sent back `sent_back_m3`.
+        fn rests(
+            &self,
+            s: &mut Sliding,
+            surface: &Surface,
+            added_m3: f64,
+            sent_back_m3: f64,
+            stats: &mut StepStats,
+        ) -> bool {
+            let collapse = CollapseStats {
+                pile_moved_m3: sent_back_m3,
+                ..Default::default()
+            };
+            s.stop_at_wall(
+                &self.lattice,
+                &self.moved,
+                &self.before,
+                surface,
+                added_m3,
+                &collapse,
+                self.force,
+                stats,
+            )
+        }
+    }
+
+    /// Step of the kinematics tests, s.
+    const DT: f64 = 1.0 / 120.0;
+    const G: f64 = 9.81;
+
+    /// Per unit mass in the pan frame for a pan tilted by `deg`, its floor lowered towards
+    /// the azimuth `toward_deg` (0: +x, 90: +z).
+    fn tilted_toward(deg: f64, toward_deg: f64) -> Vec3 {
+        let (s, c) = libm::sincos(deg.to_radians());
+        let (sa, ca) = libm::sincos(toward_deg.to_radians());
+        Vec3::new(G * s * ca, -G * c, G * s * sa)
+    }
+
+    /// A block on a slope `β` with kinetic friction: `g (sin β − μ_k cos β)`, m/s².
+    fn block_acceleration(deg: f64, mu_kinetic: f64) -> f64 {
+        let (s, c) = libm::sincos(deg.to_radians());
+        G * (s - mu_kinetic * c)
+    }
+
+    /// A 2 cm mound of radius 4 cm in the middle of the pan: far from every wall.
+    fn mound(l: &Lattice) -> Vec<f64> {
+        (0..l.len())
+            .map(|i| {
+                if libm::hypot(l.x[i], l.z[i]) < 0.04 {
+                    0.02
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * b.abs().max(1e-300)
     }
 
     /// The pile limit's test of the rest (HELD_PILE_FRACTION): a step whose collapse sends
@@ -279,24 +371,11 @@ mod tests {
     /// far as the surface alone wanted; one that sends back less does not.
     #[test]
     fn group_stops_against_the_wall_once_the_pile_limit_sends_back_half_the_push() {
-        let l = pan();
-        let (h, moved) = piled(&l);
-        let before = deformation_surface::moments(&l, &h);
-        let force = tilted(30.0);
+        let step = WallStep::piled();
         for (sent_back, stops) in [(0.6, true), (0.5, true), (0.4, false)] {
-            let (mut s, surface, added, mut stats) = sliding_at(&l, &h, force);
-            let after = deformation_surface::moments(&l, &moved);
-            stats.centroid_shift_m = after.centroid_m[0] - before.centroid_m[0]; // all it wanted
-            let held = s.stop_at_wall(
-                &l,
-                &moved,
-                &before,
-                &surface,
-                added,
-                &collapse(sent_back * added),
-                force,
-                &mut stats,
-            );
+            let (mut s, surface, added, mut stats) = step.sliding();
+            stats.centroid_shift_m = step.shift_x(); // all it wanted
+            let held = step.rests(&mut s, &surface, added, sent_back * added, &mut stats);
             assert_eq!(held, stops, "sent back {sent_back} of the push");
             assert_eq!(s.is_still(), stops);
             if stops {
@@ -313,25 +392,13 @@ mod tests {
     /// stops the group; one that moves it by half keeps it sliding.
     #[test]
     fn group_stops_against_the_wall_once_the_step_moves_it_a_tenth_of_the_slide_or_less() {
-        let l = pan();
-        let (h, moved) = piled(&l);
-        let before = deformation_surface::moments(&l, &h);
-        let shift = deformation_surface::moments(&l, &moved).centroid_m[0] - before.centroid_m[0];
+        let step = WallStep::piled();
+        let shift = step.shift_x();
         assert!(shift > 0.0);
-        let force = tilted(30.0);
         for (fraction, stops) in [(0.05, true), (0.5, false)] {
-            let (mut s, surface, added, mut stats) = sliding_at(&l, &h, force);
+            let (mut s, surface, added, mut stats) = step.sliding();
             stats.centroid_shift_m = shift / fraction; // what the surface alone would have moved
-            let held = s.stop_at_wall(
-                &l,
-                &moved,
-                &before,
-                &surface,
-                added,
-                &collapse(0.0),
-                force,
-                &mut stats,
-            );
+            let held = step.rests(&mut s, &surface, added, 0.0, &mut stats);
             assert_eq!(held, stops, "moved {fraction} of the slide");
             if !stops {
                 assert_eq!(
@@ -347,28 +414,16 @@ mod tests {
     /// past static friction, and slides again once the force turns further.
     #[test]
     fn group_at_rest_against_the_wall_slides_again_only_once_the_force_turns_half_a_degree() {
-        let l = pan();
-        let (h, moved) = piled(&l);
-        let before = deformation_surface::moments(&l, &h);
-        let force = tilted(30.0);
-        let (mut s, surface, added, mut stats) = sliding_at(&l, &h, force);
-        assert!(s.stop_at_wall(
-            &l,
-            &moved,
-            &before,
-            &surface,
-            added,
-            &collapse(added),
-            force,
-            &mut stats
-        ));
+        let step = WallStep::piled();
+        let (mut s, surface, added, mut stats) = step.sliding();
+        assert!(step.rests(&mut s, &surface, added, added, &mut stats));
         let p = Params::default();
-        let step = |s: &mut Sliding, deg: f64| {
+        let mut slide = |deg: f64| {
             let mut stats = StepStats::default();
             let placed = s.surface(
-                &l,
-                &h,
-                &before,
+                &step.lattice,
+                &step.h,
+                &step.before,
                 tilted(deg),
                 1.0 / 120.0,
                 &p,
@@ -377,17 +432,9 @@ mod tests {
             );
             (placed.is_some(), stats.wall_share)
         };
-        assert_eq!(
-            step(&mut s, 30.0),
-            (false, 1.0),
-            "same force: still at rest"
-        );
-        assert_eq!(
-            step(&mut s, 30.4),
-            (false, 1.0),
-            "turned 0.4°: still at rest"
-        );
-        assert!(step(&mut s, 31.0).0, "turned 1°: slides again");
+        assert_eq!(slide(30.0), (false, 1.0), "same force: still at rest");
+        assert_eq!(slide(30.4), (false, 1.0), "turned 0.4°: still at rest");
+        assert!(slide(31.0).0, "turned 1°: slides again");
     }
 
     /// The step's shift is measured along the surface's direction, whatever it is: a pile in
@@ -403,9 +450,10 @@ mod tests {
         let moved: Vec<f64> = (0..l.len())
             .map(|i| h[i] + if l.x[i] + l.z[i] > 0.16 { 0.01 } else { 0.0 })
             .collect();
+        let step = WallStep::new(l, h, moved, Vec3::new(1.0, -9.0, 1.0));
         let (before, after) = (
-            deformation_surface::moments(&l, &h),
-            deformation_surface::moments(&l, &moved),
+            step.before,
+            deformation_surface::moments(&step.lattice, &step.moved),
         );
         let c = core::f64::consts::FRAC_1_SQRT_2;
         let expected = ((after.centroid_m[0] - before.centroid_m[0])
@@ -420,16 +468,7 @@ mod tests {
             centroid_shift_m: expected,
             ..Default::default()
         };
-        let held = Sliding::default().stop_at_wall(
-            &l,
-            &moved,
-            &before,
-            &surface,
-            1e-4,
-            &collapse(0.0),
-            Vec3::new(1.0, -9.0, 1.0),
-            &mut stats,
-        );
+        let held = step.rests(&mut Sliding::default(), &surface, 1e-4, 0.0, &mut stats);
         assert!(!held);
         assert!(
             (stats.centroid_shift_m - expected).abs() < 1e-12,
@@ -465,5 +504,249 @@ mod tests {
         );
         // 60°: tan 25° = 0.466 > 0.200
         assert!(close(at(60.0), t(25.0) + PILE_SLACK), "{}", at(60.0));
+    }
+
+    /// On an open floor the group slides like a block with kinetic friction (2.12's
+    /// `F − F'_k`, our reading of it as the drive of the sliding velocity): from rest at
+    /// β = 30°, its speed after `n` steps is `n dt g (sin β − μ_k cos β)`, along the slope
+    /// (`S`, whichever way the pan is tilted: +x, −z, the diagonal), the surface sits at
+    /// `D = G + S a` (2.5) with `a = T` at first (2.11, nothing presses into a wall), the wall takes
+    /// nothing, and the centroid moves by the speed × dt each step, so that after 0.1 s it
+    /// has gone the block's `½ a t²` (to the step's O(dt): semi-implicit Euler).
+    #[test]
+    fn slide_on_an_open_floor_gains_speed_like_a_block_with_kinetic_friction() {
+        let l = pan();
+        let p = Params::default();
+        let acc = block_acceleration(30.0, p.mu_kinetic);
+        for toward in [0.0, -90.0, 135.0] {
+            let force = tilted_toward(30.0, toward);
+            let (sa, ca) = libm::sincos(f64::to_radians(toward));
+            let slope = [ca, sa];
+            let mut h = mound(&l);
+            let start = deformation_surface::moments(&l, &h);
+            let mut s = Sliding::default();
+            let steps = 12;
+            for n in 1..=steps {
+                let g = deformation_surface::moments(&l, &h);
+                let mut stats = StepStats::default();
+                let (surface, added) = s
+                    .surface(&l, &h, &g, force, DT, &p, 0.0, &mut stats)
+                    .expect("30° is past static friction");
+                let speed = n as f64 * DT * acc;
+                let at = format!("toward {toward}°, step {n}");
+                assert!(
+                    close(stats.slide_speed_m_s, speed, 1e-12),
+                    "{at}: {stats:?}"
+                );
+                assert!(!s.is_still(), "{at}");
+                assert_eq!(stats.wall_share, 0.0, "{at}");
+                if n == 1 {
+                    // No rice at the wall yet; later the cylinder's ends (it spans the pan)
+                    // leave a trace there, which shortens `a` by a few µm.
+                    assert_eq!(surface.semi_major_m, p.reach_m, "{at}");
+                }
+                for k in 0..2 {
+                    let d = g.centroid_m[k] + slope[k] * surface.semi_major_m;
+                    assert!(
+                        (surface.position_m[k] - d).abs() < 1e-12,
+                        "{at}: {surface:?}"
+                    );
+                }
+                assert_eq!(surface.half_length_m, 0.5 * p.cylinder_length_m, "{at}");
+                for k in 0..2 {
+                    assert!(
+                        (surface.direction[k] - slope[k]).abs() < 1e-12,
+                        "{at}: {surface:?}"
+                    );
+                }
+                crate::volume_correction::add_and_correct(
+                    &l,
+                    &mut h,
+                    &surface,
+                    g.volume_m3,
+                    added,
+                    start.volume_m3,
+                );
+                let moved = deformation_surface::moments(&l, &h).centroid_m;
+                let (dx, dz) = (moved[0] - g.centroid_m[0], moved[1] - g.centroid_m[1]);
+                let along = dx * slope[0] + dz * slope[1];
+                let across = dx * slope[1] - dz * slope[0];
+                assert!((along - speed * DT).abs() < 1e-9, "{at}: moved {along} m");
+                // Across: only the lattice's asymmetry about a diagonal (≈ 1e-3 of along).
+                assert!(
+                    across.abs() < 2e-3 * along,
+                    "{at}: moved {across} m across the slope"
+                );
+                assert!((stats.centroid_shift_m - along).abs() < 1e-9, "{at}");
+            }
+            let end = deformation_surface::moments(&l, &h).centroid_m;
+            let gone = (end[0] - start.centroid_m[0]) * slope[0]
+                + (end[1] - start.centroid_m[1]) * slope[1];
+            let t = steps as f64 * DT;
+            assert!(
+                (gone - 0.5 * acc * t * t).abs() <= 0.5 * acc * t * DT + 1e-9,
+                "toward {toward}°: went {gone} m in {t} s, a block {} m",
+                0.5 * acc * t * t
+            );
+        }
+    }
+
+    /// Static friction starts the slide (2.12: nothing moves while `F < F'_s`): at 18°
+    /// (tan 18° = 0.325, between μ_k = 0.30 and μ_s = 0.36) a group at rest stays at rest,
+    /// though kinetic friction alone could not hold it; at 21° it slides from the first step
+    /// at the block's speed `dt g (sin β − μ_k cos β)`.
+    #[test]
+    fn group_at_rest_starts_to_slide_only_past_static_friction() {
+        let l = pan();
+        let h = mound(&l);
+        let g = deformation_surface::moments(&l, &h);
+        let p = Params::default();
+        assert!(p.mu_kinetic < f64::tan(18f64.to_radians()));
+        assert!(f64::tan(18f64.to_radians()) < p.mu_static);
+        let mut s = Sliding::default();
+        for _ in 0..10 {
+            let mut stats = StepStats::default();
+            let placed = s.surface(&l, &h, &g, tilted(18.0), DT, &p, 0.0, &mut stats);
+            assert!(placed.is_none() && s.is_still(), "{s:?}");
+            assert_eq!(stats.slide_speed_m_s, 0.0);
+        }
+        let mut stats = StepStats::default();
+        assert!(s
+            .surface(&l, &h, &g, tilted(21.0), DT, &p, 0.0, &mut stats)
+            .is_some());
+        let speed = DT * block_acceleration(21.0, p.mu_kinetic);
+        assert!(close(stats.slide_speed_m_s, speed, 1e-12), "{stats:?}");
+    }
+
+    /// A slide braked to a standstill is still (the pan may sleep) unless the force beats
+    /// static friction: on a level floor a group sliding at 0.1 m/s stops within a block's
+    /// stopping time `v / (μ_k g)` and stays still; with no force at all (no weight, no
+    /// friction, no drive) a group with no velocity is still; but a group sliding uphill on
+    /// a 30° slope that the step brakes exactly to zero is not still — it slides down from
+    /// the next step at the block's speed.
+    #[test]
+    fn braked_slide_is_still_unless_the_force_beats_static_friction() {
+        let l = pan();
+        let h = mound(&l);
+        let g = deformation_surface::moments(&l, &h);
+        let p = Params::default();
+        let step = |s: &mut Sliding, force: Vec3| {
+            let mut stats = StepStats::default();
+            s.surface(&l, &h, &g, force, DT, &p, 0.0, &mut stats)
+                .is_some()
+        };
+        let level = Vec3::new(0.0, -G, 0.0);
+        let mut s = Sliding {
+            velocity_m_s: [0.06, 0.08],
+            sliding: true,
+            resting_under: None,
+        };
+        let stopping_steps = (0.1 / (p.mu_kinetic * G * DT)).ceil() as usize;
+        let moving = (0..stopping_steps + 1)
+            .take_while(|_| step(&mut s, level))
+            .count();
+        assert!(moving < stopping_steps, "slid {moving} steps");
+        assert!(s.is_still(), "{s:?}");
+        for _ in 0..5 {
+            assert!(!step(&mut s, level) && s.is_still());
+        }
+
+        let mut s = Sliding {
+            velocity_m_s: [0.0, 0.0],
+            sliding: true,
+            resting_under: None,
+        };
+        assert!(!step(&mut s, Vec3::new(0.0, 0.0, 0.0)));
+        assert!(s.is_still(), "{s:?}");
+
+        let force = tilted(30.0);
+        let mut s = Sliding {
+            velocity_m_s: [-force.x * DT, 0.0],
+            sliding: true,
+            resting_under: None,
+        };
+        assert!(!step(&mut s, force));
+        assert_eq!(s.velocity_m_s, [0.0, 0.0]);
+        assert!(!s.is_still(), "the slope still drives it: {s:?}");
+        let mut stats = StepStats::default();
+        assert!(s
+            .surface(&l, &h, &g, force, DT, &p, 0.0, &mut stats)
+            .is_some());
+        let speed = DT * block_acceleration(30.0, p.mu_kinetic);
+        assert!(close(stats.slide_speed_m_s, speed, 1e-12), "{stats:?}");
+    }
+
+    /// The plate-shaped surface (3.3.2) never stands taller than one grain, `H_m` (the
+    /// lattice spacing): a full pan of 5 cm sliding at 2 m/s wants a surface `b` ≈ 3 cm, and
+    /// the plate (fraction 1 of `b`) it adds ahead of the bump stands exactly `H_m` tall; a
+    /// 2 cm layer at 1 m/s wants `b` ≈ 6 mm, and its plate keeps its fraction 0.25 of `b`
+    /// (1.4 mm, under `H_m`, though `b / 0.25` is not).
+    #[test]
+    fn plate_ahead_of_the_bump_stands_no_taller_than_one_grain() {
+        let l = pan();
+        let p = Params::default();
+        for (depth, speed, fraction, capped) in [(0.05, 2.0, 1.0, true), (0.02, 1.0, 0.25, false)] {
+            let h = vec![depth; l.len()];
+            let g = deformation_surface::moments(&l, &h);
+            let mut s = Sliding {
+                velocity_m_s: [speed, 0.0],
+                sliding: true,
+                resting_under: None,
+            };
+            let mut stats = StepStats::default();
+            let (surface, _) = s
+                .surface(&l, &h, &g, tilted(30.0), DT, &p, fraction, &mut stats)
+                .expect("slides");
+            let b = surface.height_m;
+            // A point on the plate: past the half-ellipse, within the plate's reach.
+            let along = surface.semi_major_m + 0.5 * surface.plate_reach_m;
+            let plate =
+                b * surface.unit_height(surface.position_m[0] + along, surface.position_m[1]);
+            let at = format!("{depth} m at {speed} m/s: b = {b}, plate {plate}");
+            if capped {
+                assert!(b * fraction > l.spacing_m, "{at}");
+                assert!((plate - l.spacing_m).abs() < 1e-15, "{at}");
+            } else {
+                assert!(
+                    b * fraction < l.spacing_m && b / fraction > l.spacing_m,
+                    "{at}"
+                );
+                assert_eq!(plate, b * fraction, "{at}");
+            }
+        }
+    }
+
+    /// When the push is cut to a share λ of the wanted motion (rice sliding at 1 m/s into a
+    /// 4 cm layer against the +x wall), the group keeps that share of its speed: the slide
+    /// speed reported is the velocity it carries into the next step, `λ` × the block's
+    /// `v₀ + dt g (sin β − μ_k cos β)`, and `wall_share` is the refused `1 − λ`, in (0, 1).
+    #[test]
+    fn slide_cut_short_by_the_pile_keeps_only_the_share_of_speed_it_moved() {
+        let l = pan();
+        let p = Params::default();
+        let h: Vec<f64> = (0..l.len())
+            .map(|i| if l.x[i] > 0.08 { 0.04 } else { 0.0 })
+            .collect();
+        let g = deformation_surface::moments(&l, &h);
+        let mut s = Sliding {
+            velocity_m_s: [1.0, 0.0],
+            sliding: true,
+            resting_under: None,
+        };
+        let mut stats = StepStats::default();
+        s.surface(&l, &h, &g, tilted(30.0), DT, &p, 0.0, &mut stats)
+            .expect("slides");
+        let unbraked = 1.0 + DT * block_acceleration(30.0, p.mu_kinetic);
+        let kept = libm::hypot(s.velocity_m_s[0], s.velocity_m_s[1]);
+        assert!(
+            stats.wall_share > 0.1 && stats.wall_share < 0.9,
+            "{stats:?}"
+        );
+        assert!(
+            close(kept, (1.0 - stats.wall_share) * unbraked, 1e-12),
+            "{kept} {stats:?}"
+        );
+        assert_eq!(stats.slide_speed_m_s, kept);
+        assert!(stats.centroid_shift_m < unbraked * DT, "{stats:?}");
     }
 }
