@@ -128,3 +128,182 @@ fn hermite(p0: Vec3, v0: Vec3, p1: Vec3, v1: Vec3, span_s: f64, s: f64) -> (Vec3
         + v1 * (3.0 * s2 - 2.0 * s);
     (pos, vel)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::container::Container;
+    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::math::Quat;
+    use crate::pose::PanPose;
+
+    /// A cubic floor motion (per axis), its position and velocity at `t`, world m and m/s.
+    fn cubic(t: f64) -> (Vec3, Vec3) {
+        let c = [
+            Vec3::new(0.1, 0.8, -0.2),
+            Vec3::new(0.5, 2.0, -0.3),
+            Vec3::new(-4.0, 9.0, 1.5),
+            Vec3::new(30.0, -70.0, 12.0),
+        ];
+        let pos = c[0] + c[1] * t + c[2] * (t * t) + c[3] * (t * t * t);
+        let vel = c[1] + c[2] * (2.0 * t) + c[3] * (3.0 * t * t);
+        (pos, vel)
+    }
+
+    fn near(a: Vec3, b: Vec3, tol: f64) -> bool {
+        (a - b).length() <= tol
+    }
+
+    /// Two samples' position and velocity determine a cubic (Hermite interpolation), so a floor
+    /// moving along a cubic is reproduced exactly anywhere between them: the launch state is
+    /// the floor's own, position and velocity.
+    #[test]
+    fn launch_state_between_two_samples_follows_a_cubic_floor_motion_exactly() {
+        let (t0, span) = (0.3, 0.02);
+        let (p0, v0) = cubic(t0);
+        let (p1, v1) = cubic(t0 + span);
+        for s in [0.0, 0.25, 0.6, 1.0] {
+            let (pos, vel) = hermite(p0, v0, p1, v1, span, s);
+            let (p, v) = cubic(t0 + s * span);
+            assert!(near(pos, p, 1e-12), "s {s}: {pos:?} vs {p:?}");
+            assert!(near(vel, v, 1e-10), "s {s}: {vel:?} vs {v:?}");
+        }
+    }
+
+    /// A floor sample at `t` of a pan tilted 20° about z moving along [`cubic`] (a translation:
+    /// every floor point has its velocity), pressing with `P = p0 + px x`.
+    fn sample(t: f64, p0: f64, px: f64) -> FloorSample {
+        let (pos, vel) = cubic(t);
+        FloorSample {
+            time_s: t,
+            pose: PanPose::new(pos, tilt()),
+            press_m_s2: [p0, px, 0.0],
+            velocity_m_s: [vel, Vec3::ZERO, Vec3::ZERO],
+        }
+    }
+
+    fn tilt() -> Quat {
+        Quat::from_axis_angle(Vec3::new(0.0, 0.0, 1.0), 20f64.to_radians())
+    }
+
+    /// Rice of uneven depth on the whole floor of the round pan.
+    fn bed() -> Heap {
+        let c = Container::round_pan();
+        let l = Lattice::new(&c, LatticeSpec::Ring { rings: 6 }).unwrap();
+        let mut h = Heap::new(c, l);
+        for (i, f) in h.height_m.iter_mut().enumerate() {
+            *f = 0.01 + 0.001 * (i % 7) as f64;
+        }
+        h
+    }
+
+    /// The completely inelastic ball leaves the floor where the floor stops pressing it: with
+    /// `P` falling from `5 + 20 x` to `−1 + 20 x` m/s² between two samples, each column over
+    /// x ≤ 0.05 m leaves at the linear root `s = P₀ / (P₀ − P₁)` of the step (x = 0: five
+    /// sixths), with the floor's position and velocity there (the cubic) and the floor's
+    /// normal; a column still pressed (P₁ > 0) stays. Every cubic metre that leaves the floor
+    /// is in the air, and the reported mean take-off time is the volume-weighted mean.
+    #[test]
+    fn columns_leave_where_the_floor_stops_pressing_with_its_state_there() {
+        let mut pan = bed();
+        let before = pan.clone();
+        let (t0, span) = (0.3, 0.02);
+        let (b, now) = (sample(t0, 5.0, 20.0), sample(t0 + span, -1.0, 20.0));
+        let mut air = Airborne::default();
+        let out = take_off(&mut pan, &now, Some(&b), &mut air);
+        let l = &pan.lattice;
+        let (mut left, mut time_sum) = (0.0, 0.0);
+        for i in 0..l.len() {
+            let (x, z) = (l.x[i], l.z[i]);
+            let (p0, p1) = (5.0 + 20.0 * x, -1.0 + 20.0 * x);
+            let flying = air.columns.iter().find(|c| c.point == i as u32);
+            if p1 > 0.0 {
+                assert!(
+                    flying.is_none() && pan.height_m[i] == before.height_m[i],
+                    "{i}"
+                );
+                continue;
+            }
+            let c = flying.expect("left the floor");
+            assert_eq!(pan.height_m[i], 0.0);
+            let t = t0 + span * p0 / (p0 - p1);
+            let (pos, vel) = cubic(t);
+            let at = pos + tilt().rotate(Vec3::new(x, 0.0, z));
+            assert!((c.launch_time_s - t).abs() < 1e-12, "{i}: {c:?} vs {t}");
+            assert_eq!(c.checked_time_s, c.launch_time_s);
+            assert!(
+                near(c.launch_m, at, 1e-12) && c.base_m == c.launch_m,
+                "{i}: {c:?}"
+            );
+            assert!(near(c.velocity_m_s, vel, 1e-10), "{i}: {c:?} vs {vel:?}");
+            assert!(near(c.normal, tilt().rotate(Vec3::Y), 1e-15));
+            assert_eq!(c.launch_local_m, [x, z]);
+            assert_eq!(c.previous_local_m, Vec3::new(x, 0.0, z));
+            assert_eq!(c.inside_m, pan.container.inside_distance(x, z));
+            assert!(!c.armed);
+            let v = before.height_m[i] * l.cell_area_m2;
+            assert_eq!((c.height_m, c.volume_m3), (before.height_m[i], v));
+            left += v;
+            time_sum += v * t;
+        }
+        assert!(!air.columns.is_empty() && air.columns.len() < l.len());
+        assert!((out.volume_m3 - left).abs() < 1e-18 && (air.volume_m3() - left).abs() < 1e-18);
+        assert!((pan.volume_m3() + air.volume_m3() - before.volume_m3()).abs() < 1e-15);
+        assert!((out.mean_time_s - time_sum / left).abs() < 1e-12, "{out:?}");
+        assert!(pan.disturbed);
+    }
+
+    /// Rice cannot leave a point before it landed there: a column that landed within the step
+    /// (at 0.9 of it, after the crossing at 2/3) leaves at its landing; one that lands after
+    /// the newest sample waits for the next samples; and right after a teleport (no earlier
+    /// sample) rice leaves at the newest sample with the floor's state there.
+    #[test]
+    fn rice_leaves_no_earlier_than_it_landed_and_at_the_sample_after_a_teleport() {
+        let (t0, span) = (0.3, 0.02);
+        let (b, now) = (sample(t0, 2.0, 0.0), sample(t0 + span, -1.0, 0.0));
+        let mut pan = bed();
+        let n = pan.lattice.len();
+        let mut air = Airborne {
+            arrived_s: vec![f64::NEG_INFINITY; n],
+            ..Default::default()
+        };
+        air.arrived_s[1] = t0 + 0.9 * span;
+        air.arrived_s[2] = t0 + 1.5 * span;
+        take_off(&mut pan, &now, Some(&b), &mut air);
+        let launch = |air: &Airborne, i: u32| {
+            air.columns
+                .iter()
+                .find(|c| c.point == i)
+                .map(|c| c.launch_time_s)
+        };
+        let at = |s: f64| t0 + s * span;
+        assert!((launch(&air, 0).unwrap() - at(2.0 / 3.0)).abs() < 1e-12);
+        assert!((launch(&air, 1).unwrap() - at(0.9)).abs() < 1e-12);
+        assert_eq!(
+            launch(&air, 2),
+            None,
+            "landed after the newest sample: waits"
+        );
+        assert!(pan.height_m[2] > 0.0);
+        // A point already let go at the earlier sample whose rice arrived before it: the
+        // crossing is not seen in this step, so the rice leaves at the newest sample.
+        let mut pan = bed();
+        let mut air = Airborne::default();
+        let (b, now) = (sample(t0, -0.5, 0.0), sample(t0 + span, -1.0, 0.0));
+        take_off(&mut pan, &now, Some(&b), &mut air);
+        assert_eq!(air.columns.len(), n);
+        let c = air.columns[0];
+        assert_eq!(c.launch_time_s, now.time_s);
+        let x = pan.lattice.x[c.point as usize];
+        let z = pan.lattice.z[c.point as usize];
+        assert_eq!(c.launch_m, now.pose.to_world(Vec3::new(x, 0.0, z)));
+        assert_eq!(c.velocity_m_s, cubic(now.time_s).1);
+        // After a teleport.
+        let mut pan = bed();
+        let mut air = Airborne::default();
+        let out = take_off(&mut pan, &now, None, &mut air);
+        assert_eq!(air.columns.len(), n);
+        assert!(air.columns.iter().all(|c| c.launch_time_s == now.time_s));
+        assert_eq!(out.mean_time_s, now.time_s);
+    }
+}
