@@ -369,3 +369,316 @@ fn hand_over(
         inside_pan,
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::container::Container;
+    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::math::Quat;
+
+    const G: f64 = 9.81;
+    const DT: f64 = 1.0 / 120.0;
+
+    /// The round pan with a layer `depth_m` deep all over its floor.
+    fn pan(depth_m: f64) -> Heap {
+        let c = Container::round_pan();
+        let l = Lattice::new(&c, LatticeSpec::Ring { rings: 10 }).unwrap();
+        let mut h = Heap::new(c, l);
+        h.height_m.iter_mut().for_each(|f| *f = depth_m);
+        h
+    }
+
+    /// A column of `height_m` launched at `t_s` from pan-local (x, y, z) of a level pan at
+    /// `pose`, with world velocity `v`.
+    fn column(pose: &PanPose, at: Vec3, v: Vec3, t_s: f64, height_m: f64, pan: &Heap) -> Column {
+        let base = pose.to_world(at);
+        let volume = height_m * pan.lattice.cell_area_m2;
+        Column {
+            base_m: base,
+            velocity_m_s: v,
+            launch_time_s: t_s,
+            checked_time_s: t_s,
+            launch_m: base,
+            launch_local_m: [at.x, at.z],
+            normal: pose.orientation.rotate(Vec3::Y),
+            height_m,
+            volume_m3: volume,
+            previous_local_m: at,
+            inside_m: pan.container.inside_distance(at.x, at.z),
+            point: pan.lattice.nearest(at.x, at.z) as u32,
+            armed: false,
+        }
+    }
+
+    /// A level pan rising at `w` m/s: its pose at `t`.
+    fn rising(w: f64, t: f64) -> PanPose {
+        PanPose::new(Vec3::new(0.0, w * t, 0.0), Quat::IDENTITY)
+    }
+
+    /// Flies `air` from `t` step by step until `until` (no column left or the time is up).
+    fn fly(air: &mut Airborne, pan: &mut Heap, ff: &mut FreeFall, w: f64, t: &mut f64) -> Flight {
+        let mut total = Flight::default();
+        while !air.columns.is_empty() && *t < 2.0 {
+            let f = air.advance(
+                *t,
+                &rising(w, *t),
+                *t + DT,
+                &rising(w, *t + DT),
+                G,
+                pan,
+                ff,
+                7,
+            );
+            total.landed_pan_m3 += f.landed_pan_m3;
+            total.handed_over_m3 += f.handed_over_m3;
+            *t += DT;
+            // In flight, each base is exactly on its ballistic arc.
+            for c in &air.columns {
+                assert_eq!(c.base_m, c.position_at(*t, G));
+                assert_eq!(c.checked_time_s, *t);
+            }
+        }
+        total
+    }
+
+    /// A projectile thrown up at `v_y` relative to a floor rising at a steady `w` comes back
+    /// to the floor's rice after `2 (v_y − w) / g`, `v_x` that time further along: the column
+    /// lands there, at that time (bisection within the step), having risen `v_y² / 2g` above
+    /// its launch, and its whole volume joins the pan's rice at the landing point, which
+    /// records when it arrived.
+    #[test]
+    fn column_flies_the_ballistic_arc_and_lands_back_on_the_rice_at_the_range() {
+        let (depth, w) = (0.01, 0.3);
+        let mut pan = pan(depth);
+        let before = pan.volume_m3();
+        let (t0, v) = (0.05, Vec3::new(0.5, 1.0, -0.2));
+        let start = Vec3::new(-0.05, depth, 0.02);
+        let mut air = Airborne::default();
+        air.columns
+            .push(column(&rising(w, t0), start, v, t0, 0.02, &pan));
+        let volume = air.volume_m3();
+        let mut ff = FreeFall::default();
+        let mut t = t0;
+        let flight = fly(&mut air, &mut pan, &mut ff, w, &mut t);
+        let time = 2.0 * (v.y - w) / G;
+        assert_eq!(flight.landed_pan_m3, volume);
+        assert_eq!(flight.handed_over_m3, 0.0);
+        assert!(ff.particles.is_empty() && air.columns.is_empty());
+        assert_eq!(air.landings.len(), 1);
+        let landing = air.landings[0];
+        assert!(
+            (landing.flight_time_s - time).abs() < 1e-9,
+            "{landing:?} vs {time}"
+        );
+        let (x, z) = (start.x + v.x * time, start.z + v.z * time);
+        assert!((landing.landing_local_m[0] - x).abs() < 1e-9, "{landing:?}");
+        assert!((landing.landing_local_m[1] - z).abs() < 1e-9, "{landing:?}");
+        assert_eq!(landing.launch_local_m, [start.x, start.z]);
+        assert!(
+            (landing.apex_m - v.y * v.y / (2.0 * G)).abs() < 1e-12,
+            "{landing:?}"
+        );
+        assert_eq!(landing.volume_m3, volume);
+        assert!((pan.volume_m3() - before - volume).abs() < 1e-15);
+        let k = pan.lattice.nearest(x, z);
+        assert!(pan.height_m[k] > depth);
+        assert!((air.arrival_s(k) - (t0 + time)).abs() < 1e-9);
+        assert_eq!(air.arrival_s(k + 1), f64::NEG_INFINITY);
+    }
+
+    /// A column that leaves the floor's footprint becomes one free-fall particle with its
+    /// exact ballistic state at the start of that step and all its volume (drawn as one clump
+    /// of its volume, `H_m ∛(V / (A H_m))`): over the rim it is outside the pan, below the rim
+    /// it met the wall from inside and stays in the pan; one flown higher than
+    /// [`MAX_CATCH_HEIGHT_M`], and one over the rim of a pan turned upside down, are handed
+    /// over above the floor too.
+    #[test]
+    fn column_leaving_the_footprint_or_out_of_reach_becomes_a_particle_with_its_state() {
+        let k_s = Container::round_pan().wall_height_m();
+        let r = 0.1625;
+        let cases = [
+            // (launch local, velocity, upside down, inside the pan after)
+            (
+                Vec3::new(0.10, 0.0, 0.0),
+                Vec3::new(1.5, 2.0, 0.0),
+                false,
+                false,
+            ),
+            (
+                Vec3::new(0.15, 0.0, 0.0),
+                Vec3::new(1.0, 0.3, 0.0),
+                false,
+                true,
+            ),
+            (
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(0.0, 9.0, 0.0),
+                false,
+                false,
+            ),
+            (
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(0.0, 0.0, 0.0),
+                true,
+                false,
+            ),
+        ];
+        for (at, v, upside_down, inside) in cases {
+            let mut pan = pan(0.0);
+            let turn = if upside_down {
+                core::f64::consts::PI
+            } else {
+                0.0
+            };
+            let pose = PanPose::new(
+                Vec3::ZERO,
+                Quat::from_axis_angle(Vec3::new(1.0, 0.0, 0.0), turn),
+            );
+            // Upside down, the column starts above the (turned) rim, falling away from it.
+            let at = if upside_down {
+                Vec3::new(0.0, 0.1, 0.0)
+            } else {
+                at
+            };
+            let mut air = Airborne::default();
+            air.columns.push(column(&pose, at, v, 0.0, 0.01, &pan));
+            let volume = air.volume_m3();
+            let mut ff = FreeFall::default();
+            let mut t = 0.0;
+            let mut handed = 0.0;
+            while !air.columns.is_empty() && t < 3.0 {
+                handed += air
+                    .advance(t, &pose, t + DT, &pose, G, &mut pan, &mut ff, 7)
+                    .handed_over_m3;
+                t += DT;
+            }
+            let case = format!("{at:?} {v:?} upside down {upside_down}");
+            assert_eq!(handed, volume, "{case}");
+            assert_eq!(ff.particles.len(), 1, "{case}");
+            let p = &ff.particles[0];
+            let c = column(&pose, at, v, 0.0, 0.01, &pan);
+            let from = t - DT;
+            assert!(
+                (p.position_m - c.position_at(from, G)).length() < 1e-12,
+                "{case}"
+            );
+            assert!(
+                (p.velocity_m_s - c.velocity_at(from, G)).length() < 1e-12,
+                "{case}"
+            );
+            assert_eq!(
+                (p.volume_m3, p.phase.clone()),
+                (volume, Phase::Flight),
+                "{case}"
+            );
+            let unit = pan.lattice.cell_area_m2 * pan.lattice.spacing_m;
+            let d = pan.lattice.spacing_m * libm::cbrt(volume / unit);
+            assert!((p.diameter_m - d).abs() < 1e-15, "{case}");
+            assert_eq!(p.inside_pan, inside, "{case}");
+            // Where it went: out of the footprint (over or under the rim), or out of reach.
+            let local = pose.to_local(c.position_at(t, G));
+            let out = pan.container.inside_distance(local.x, local.z) < 0.0;
+            match (at.x, v.y) {
+                (x, _) if x > 0.0 => {
+                    assert!(out, "{case}");
+                    let over = local.y >= k_s || pose.to_local(c.position_at(from, G)).y >= k_s;
+                    assert_eq!(over, !inside, "{case}");
+                    assert!(libm::hypot(local.x, local.z) > 0.9 * r);
+                }
+                (_, vy) if vy > 0.0 => assert!(local.y > MAX_CATCH_HEIGHT_M && !out, "{case}"),
+                _ => assert!(local.y > k_s && !out, "{case}: {local:?}"),
+            }
+        }
+    }
+
+    /// The apex of a flight: `v_y² / 2g` once the base has passed it, the height reached at
+    /// the catch `v_y t − ½ g t²` if it is caught on the way up, none for a column launched
+    /// downwards or level, and `v_y t` without gravity.
+    #[test]
+    fn apex_is_v_squared_over_2g_or_the_height_reached_when_caught_first() {
+        let pan = pan(0.0);
+        let pose = rising(0.0, 0.0);
+        let c = column(&pose, Vec3::ZERO, Vec3::new(0.3, 2.0, 0.0), 0.0, 0.01, &pan);
+        assert!((c.apex_height_m(G, 1.0) - 4.0 / (2.0 * G)).abs() < 1e-15);
+        assert!((c.apex_height_m(G, 0.1) - (0.2 - 0.5 * G * 0.01)).abs() < 1e-15);
+        assert_eq!(c.apex_height_m(0.0, 0.1), 0.2);
+        for vy in [0.0, -1.0] {
+            let c = column(&pose, Vec3::ZERO, Vec3::new(0.3, vy, 0.0), 0.0, 0.01, &pan);
+            assert_eq!(c.apex_height_m(G, 1.0), 0.0);
+        }
+        // The exact ballistic state.
+        let c = column(
+            &pose,
+            Vec3::ZERO,
+            Vec3::new(0.3, -1.0, 0.0),
+            0.0,
+            0.01,
+            &pan,
+        );
+        let t = 0.37;
+        let p = c.position_at(t, G);
+        assert!((p - Vec3::new(0.3 * t, -t - 0.5 * G * t * t, 0.0)).length() < 1e-15);
+        let v = c.velocity_at(t, G);
+        assert!((v - Vec3::new(0.3, -1.0 - G * t, 0.0)).length() < 1e-15);
+    }
+
+    /// Each flying column is drawn as grains of `H_m` stacked along its axis: `⌈f / H_m⌉` of
+    /// them (at least one, at most [`MAX_GRAINS_PER_COLUMN`]), centred at the heights
+    /// `f (g + ½) / n` over its base (none lower than half a grain), within half a spacing of
+    /// the axis across it, and, below the rim, every grain's centre at least half a grain
+    /// inside the pan's walls.
+    #[test]
+    fn flying_columns_are_drawn_as_stacked_grains_inside_the_walls() {
+        let mut pan = pan(0.0);
+        let d = pan.lattice.spacing_m * GRAIN_DIAMETER_FRACTION;
+        let pose = rising(0.0, 0.0);
+        let r = pan.container.inradius_m();
+        let mut air = Airborne::default();
+        // (base x, column height): mid-pan thin, thick and very tall; at the wall.
+        let cols = [
+            (0.0, 0.2 * d),
+            (0.02, 3.5 * d),
+            (-0.05, 40.0 * d),
+            (r - 0.001, 2.0 * d),
+        ];
+        for (x, h) in cols {
+            let mut c = column(&pose, Vec3::new(x, 0.002, 0.0), Vec3::ZERO, 0.0, h, &pan);
+            c.base_m = pose.to_world(Vec3::new(x, 0.002, 0.0));
+            air.columns.push(c);
+        }
+        air.draw(&pan, &pose, 3);
+        let grains: Vec<[f64; 4]> = air
+            .render
+            .chunks(4)
+            .map(|g| [g[0] as f64, g[1] as f64, g[2] as f64, g[3] as f64])
+            .collect();
+        let counts: Vec<usize> = cols
+            .iter()
+            .map(|&(_, h)| ((h / d).ceil() as usize).clamp(1, MAX_GRAINS_PER_COLUMN))
+            .collect();
+        assert_eq!(counts, [1, 4, MAX_GRAINS_PER_COLUMN, 2]);
+        assert_eq!(grains.len(), counts.iter().sum::<usize>());
+        let mut k = 0;
+        for (j, &(x, h)) in cols.iter().enumerate() {
+            let n = counts[j];
+            for g in 0..n {
+                let [gx, gy, gz, gd] = grains[k];
+                k += 1;
+                let up = (h * (g as f64 + 0.5) / n as f64).max(0.5 * d);
+                let at = format!("column {j} grain {g}: {:?}", grains[k - 1]);
+                assert!((gd - d).abs() < 1e-6 * d, "{at}");
+                assert!((gy - (0.002 + up)).abs() < 1e-6, "{at}");
+                assert!(gy - 0.002 >= 0.5 * d - 1e-6, "{at}");
+                let across = libm::hypot(gx - x, gz);
+                let inside = pan.container.inside_distance(gx, gz);
+                if x < 0.9 * r {
+                    assert!(across <= 0.5 * pan.lattice.spacing_m * 1.5, "{at}");
+                }
+                if gy < pan.container.wall_height_m() {
+                    assert!(inside >= 0.5 * d - 1e-6, "{at}: {inside} inside");
+                }
+            }
+        }
+    }
+}
