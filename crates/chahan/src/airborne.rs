@@ -567,11 +567,7 @@ mod tests {
                 (p.velocity_m_s - c.velocity_at(from, G)).length() < 1e-12,
                 "{case}"
             );
-            assert_eq!(
-                (p.volume_m3, p.phase.clone()),
-                (volume, Phase::Flight),
-                "{case}"
-            );
+            assert_eq!((p.volume_m3, p.phase), (volume, Phase::Flight), "{case}");
             let unit = pan.lattice.cell_area_m2 * pan.lattice.spacing_m;
             let d = pan.lattice.spacing_m * libm::cbrt(volume / unit);
             assert!((p.diameter_m - d).abs() < 1e-15, "{case}");
@@ -630,7 +626,7 @@ mod tests {
     /// inside the pan's walls.
     #[test]
     fn flying_columns_are_drawn_as_stacked_grains_inside_the_walls() {
-        let mut pan = pan(0.0);
+        let pan = pan(0.0);
         let d = pan.lattice.spacing_m * GRAIN_DIAMETER_FRACTION;
         let pose = rising(0.0, 0.0);
         let r = pan.container.inradius_m();
