@@ -614,3 +614,202 @@ pub fn stamp(heap: &mut Heap, x: f64, z: f64, volume_m3: f64, profile: impl Fn(f
     }
     heap.disturbed = true;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::container::Container;
+    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::math::Quat;
+
+    fn heap(c: Container, spec: LatticeSpec) -> Heap {
+        let l = Lattice::new(&c, spec).unwrap();
+        Heap::new(c, l)
+    }
+
+    fn plate() -> Heap {
+        heap(Container::plate(), LatticeSpec::Ring { rings: 12 })
+    }
+
+    /// A stamp adds exactly the volume asked for, with every height in proportion to the
+    /// profile at its point; a profile that meets no lattice point puts it all on the
+    /// nearest point.
+    #[test]
+    fn stamp_adds_exactly_the_volume_in_the_shape_of_its_profile() {
+        let mut p = plate();
+        p.disturbed = false;
+        let (x, z, v) = (0.02, -0.01, 5e-5);
+        let profile = |r2: f64| (0.04f64 * 0.04 - r2).max(0.0);
+        stamp(&mut p, x, z, v, profile);
+        assert!((p.volume_m3() / v - 1.0).abs() < 1e-12, "{}", p.volume_m3());
+        let l = &p.lattice;
+        let w = |i: usize| profile((l.x[i] - x).powi(2) + (l.z[i] - z).powi(2));
+        let peak = (0..l.len()).max_by(|&a, &b| w(a).total_cmp(&w(b))).unwrap();
+        for i in 0..l.len() {
+            let expected = p.height_m[peak] * w(i) / w(peak);
+            assert!((p.height_m[i] - expected).abs() < 1e-15, "{i}");
+        }
+        assert!(p.disturbed);
+        // Narrower than the lattice: all on the nearest point.
+        let mut p = plate();
+        stamp(&mut p, x, z, v, |r2| if r2 < 1e-12 { 1.0 } else { 0.0 });
+        let k = p.lattice.nearest(x, z);
+        assert!((p.height_m[k] * p.lattice.cell_area_m2 / v - 1.0).abs() < 1e-12);
+        assert_eq!(p.height_m.iter().filter(|&&f| f > 0.0).count(), 1);
+    }
+
+    struct Kitchen {
+        pan: Heap,
+        plate: Heap,
+        counter: Heap,
+        poses: [PanPose; 3],
+        free_fall: FreeFall,
+    }
+
+    impl Kitchen {
+        /// The pan at the origin, the plate 0.4 m along +x, the counter 0.1 m below both.
+        fn new() -> Self {
+            let counter =
+                Container::new(&[[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]], 0.0).unwrap();
+            Kitchen {
+                pan: heap(Container::round_pan(), LatticeSpec::Ring { rings: 10 }),
+                plate: plate(),
+                counter: heap(counter, LatticeSpec::Square { spacing_m: 0.02 }),
+                poses: [
+                    PanPose::new(Vec3::ZERO, Quat::IDENTITY),
+                    PanPose::new(Vec3::new(0.4, 0.0, 0.0), Quat::IDENTITY),
+                    PanPose::new(Vec3::new(0.0, -0.1, 0.0), Quat::IDENTITY),
+                ],
+                free_fall: FreeFall::default(),
+            }
+        }
+
+        fn bodies(&mut self) -> ToolBodies<'_> {
+            ToolBodies {
+                pan: &mut self.pan,
+                pan_pose: &self.poses[0],
+                plate: &mut self.plate,
+                plate_pose: &self.poses[1],
+                counter: &mut self.counter,
+                counter_pose: &self.poses[2],
+                free_fall: &mut self.free_fall,
+            }
+        }
+    }
+
+    /// A full ladle turned over at `at` (world), its bowl's rice 1 cm deep everywhere.
+    fn turned_ladle(k: &Kitchen, at: Vec3) -> Tool {
+        let pose = PanPose::new(at, Quat::from_axis_angle(Vec3::new(1.0, 0.0, 0.0), 3.0));
+        let mut t = Tool::new(
+            ToolKind::Ladle,
+            ToolParams::default(),
+            pose,
+            &Params::default(),
+            k.poses[0],
+            k.poses[1],
+        );
+        t.heap.height_m.iter_mut().for_each(|f| *f = 0.01);
+        t
+    }
+
+    /// The packed block keeps the bowl's shape: a spherical cap of rim radius `a` and depth
+    /// `d` (sphere radius `R = (a² + d²) / 2d`) turned over stands `d − (R − √(R² − r²))` at
+    /// `r` from the point under the bowl's centre. Over the plate it lands there whole, and the
+    /// plate's rice is packed from then on; over the pan it goes into the pan (and counts as
+    /// the pan's); over neither, onto the counter. The ladle is left empty.
+    #[test]
+    fn ladle_turned_over_lets_its_rice_go_as_one_dome_onto_what_is_below() {
+        let p = ToolParams::default();
+        let (a, d) = (p.bowl_radius_m, p.bowl_depth_m);
+        let r_s = (a * a + d * d) / (2.0 * d);
+        let cap = |r2: f64| {
+            if r2 < a * a {
+                d - (r_s - (r_s * r_s - r2).sqrt())
+            } else {
+                0.0
+            }
+        };
+        for (at, body) in [
+            (Vec3::new(0.41, 0.12, 0.01), 1),
+            (Vec3::new(-0.03, 0.12, 0.02), 0),
+            (Vec3::new(-0.4, 0.12, 0.3), 2),
+        ] {
+            let mut k = Kitchen::new();
+            let mut t = turned_ladle(&k, at);
+            let v = t.volume_m3();
+            assert!(v > 0.0);
+            let into_pan = t.release(&mut k.bodies());
+            assert_eq!(t.volume_m3(), 0.0);
+            assert_eq!(t.stats.released_m3, v);
+            let centre = t.pose.to_world(Vec3::new(0.0, 0.5 * d, 0.0));
+            let (h, pose) = match body {
+                0 => (&k.pan, k.poses[0]),
+                1 => (&k.plate, k.poses[1]),
+                _ => (&k.counter, k.poses[2]),
+            };
+            assert!((h.volume_m3() / v - 1.0).abs() < 1e-12, "body {body}");
+            assert_eq!(into_pan, if body == 0 { v } else { 0.0 });
+            assert_eq!(t.plate_packed, body == 1);
+            assert_eq!(
+                k.plate.packed_repose_angle_rad,
+                (body == 1).then_some(p.packed_repose_angle_rad)
+            );
+            let c = pose.to_local(centre);
+            let l = &h.lattice;
+            let w = |i: usize| cap((l.x[i] - c.x).powi(2) + (l.z[i] - c.z).powi(2));
+            let peak = (0..l.len()).max_by(|&x, &y| w(x).total_cmp(&w(y))).unwrap();
+            assert!(w(peak) > 0.9 * d, "body {body}");
+            for i in 0..l.len() {
+                let expected = h.height_m[peak] * w(i) / w(peak);
+                assert!(
+                    (h.height_m[i] - expected).abs() < 1e-12,
+                    "body {body} point {i}"
+                );
+            }
+        }
+    }
+
+    /// The ladle's packed rice holds at the packed angle, the blade's loose rice at θ; the
+    /// tool's rice counts in the heap, on its way off (carry, particles) in the air; emptying
+    /// the tool leaves nothing anywhere on it.
+    #[test]
+    fn tool_books_its_rice_and_empties_completely() {
+        let k = Kitchen::new();
+        let sim = Params::default();
+        let mut t = turned_ladle(&k, Vec3::new(0.0, 0.2, 0.0));
+        assert_eq!(t.repose_angle_rad(&sim), t.params.packed_repose_angle_rad);
+        let v = t.heap.volume_m3();
+        assert_eq!(t.volume_m3(), v);
+        t.heap.spill_carry_m3[0] = 1e-7;
+        t.fall.particles.push(crate::free_fall::Particle {
+            position_m: Vec3::ZERO,
+            velocity_m_s: Vec3::ZERO,
+            volume_m3: 2e-7,
+            diameter_m: 0.005,
+            phase: Phase::Flight,
+            previous_local_m: Vec3::ZERO,
+            inside_pan: false,
+        });
+        assert!((t.air_m3() - 3e-7).abs() < 1e-20);
+        t.heap.previous_height_m.iter_mut().for_each(|f| *f = 0.01);
+        t.plate_packed = true;
+        t.empty();
+        assert_eq!((t.volume_m3(), t.air_m3()), (0.0, 0.0));
+        assert!(t.heap.previous_height_m.iter().all(|&f| f == 0.0));
+        assert!(!t.plate_packed && t.fall.particles.is_empty());
+        let blade = Tool::new(
+            ToolKind::Spatula,
+            ToolParams::default(),
+            k.poses[0],
+            &sim,
+            k.poses[0],
+            k.poses[1],
+        );
+        assert_eq!(blade.repose_angle_rad(&sim), sim.repose_angle_rad);
+        assert_eq!(blade.kind(), ToolKind::Spatula);
+        assert!(
+            blade.pan_ceiling().is_none(),
+            "not in the pan before its first step"
+        );
+    }
+}
