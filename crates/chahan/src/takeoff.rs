@@ -254,9 +254,11 @@ mod tests {
     }
 
     /// Rice cannot leave a point before it landed there: a column that landed within the step
-    /// (at 0.9 of it, after the crossing at 2/3) leaves at its landing; one that lands after
-    /// the newest sample waits for the next samples; and right after a teleport (no earlier
-    /// sample) rice leaves at the newest sample with the floor's state there.
+    /// (at 0.9 of it, after the crossing at 2/3, or at 0.4 of it on a floor that had let go
+    /// before the step) leaves at its landing; one that lands after the newest sample waits
+    /// for the next samples; a floor whose press falls to exactly 0 lets go; and right after a
+    /// teleport (no earlier sample) rice leaves at the newest sample with the floor's state
+    /// there.
     #[test]
     fn rice_leaves_no_earlier_than_it_landed_and_at_the_sample_after_a_teleport() {
         let (t0, span) = (0.3, 0.02);
@@ -298,6 +300,36 @@ mod tests {
         let z = pan.lattice.z[c.point as usize];
         assert_eq!(c.launch_m, now.pose.to_world(Vec3::new(x, 0.0, z)));
         assert_eq!(c.velocity_m_s, cubic(now.time_s).1);
+        // Rice that landed within the step on a floor that had already let go leaves at its
+        // landing, with the floor's state then; rice that landed exactly at the newest sample
+        // is judged by it and leaves then.
+        let mut pan = bed();
+        let mut air = Airborne {
+            arrived_s: vec![f64::NEG_INFINITY; n],
+            ..Default::default()
+        };
+        air.arrived_s[1] = t0 + 0.4 * span;
+        air.arrived_s[2] = t0 + span;
+        take_off(&mut pan, &now, Some(&b), &mut air);
+        assert_eq!(air.columns.len(), n);
+        let c = air.columns.iter().find(|c| c.point == 1).unwrap();
+        assert!((c.launch_time_s - at(0.4)).abs() < 1e-12, "{c:?}");
+        assert!(
+            (c.velocity_m_s - cubic(at(0.4)).1).length() < 1e-10,
+            "{c:?}"
+        );
+        assert_eq!(launch(&air, 2), Some(now.time_s));
+        // A floor that presses no longer at all (P = 0) lets go: the ball leaves at P = 0.
+        let mut pan = bed();
+        let mut air = Airborne::default();
+        take_off(
+            &mut pan,
+            &sample(t0 + span, 0.0, 0.0),
+            Some(&sample(t0, 2.0, 0.0)),
+            &mut air,
+        );
+        assert_eq!(air.columns.len(), n);
+        assert_eq!(launch(&air, 0), Some(t0 + span));
         // After a teleport.
         let mut pan = bed();
         let mut air = Airborne::default();
