@@ -338,4 +338,17 @@ mod tests {
         assert!(air.columns.iter().all(|c| c.launch_time_s == now.time_s));
         assert_eq!(out.mean_time_s, now.time_s);
     }
+
+    /// A floor that still presses everywhere holds all the rice: nothing in the air, and the
+    /// report is empty (a mean take-off time of 0, not 0/0).
+    #[test]
+    fn pressed_floor_holds_all_the_rice_and_reports_no_take_off() {
+        let mut pan = bed();
+        let before = pan.height_m.clone();
+        let mut air = Airborne::default();
+        let (b, now) = (sample(0.3, 9.0, 0.0), sample(0.32, 0.5, 0.0));
+        let out = take_off(&mut pan, &now, Some(&b), &mut air);
+        assert_eq!(out, TakeOff::default());
+        assert!(air.columns.is_empty() && pan.height_m == before);
+    }
 }
