@@ -812,4 +812,160 @@ mod tests {
             "not in the pan before its first step"
         );
     }
+
+    fn particle(at: Vec3, v: Vec3, phase: Phase) -> crate::free_fall::Particle {
+        crate::free_fall::Particle {
+            position_m: at,
+            velocity_m_s: v,
+            volume_m3: 1e-7,
+            diameter_m: 0.005,
+            phase,
+            previous_local_m: Vec3::ZERO,
+            inside_pan: false,
+        }
+    }
+
+    /// A level tool at `at` (world), last seen at `was`.
+    fn tool_at(kind: ToolKind, was: Vec3, at: Vec3) -> Tool {
+        let k = Kitchen::new();
+        let mut t = Tool::new(
+            kind,
+            ToolParams::default(),
+            PanPose::new(was, Quat::IDENTITY),
+            &Params::default(),
+            k.poses[0],
+            k.poses[1],
+        );
+        t.pose = PanPose::new(at, Quat::IDENTITY);
+        t
+    }
+
+    /// Rice falling onto the blade lands on it where its exact flight over the step
+    /// (`x + v dt + ½ g dt²`, relative to the blade's move) crosses the blade's top face, if
+    /// that point is over the blade's outline (0.09 m × 0.10 m): a grid of particles 5 mm
+    /// above it falling at 1 m/s is caught exactly over the outline, each deposited whole at
+    /// its crossing; one whose path ends over the blade but crosses the face beyond its edge
+    /// is not caught, nor one rising through it from below, nor one still running to a rim;
+    /// and a blade raised through a hovering particle catches it.
+    #[test]
+    fn falling_rice_lands_on_the_blade_where_its_flight_crosses_the_top_face() {
+        let (dt, g) = (1.0 / 120.0, 9.81);
+        let y = 0.1;
+        let mut t = tool_at(
+            ToolKind::Spatula,
+            Vec3::new(0.0, y, 0.0),
+            Vec3::new(0.0, y, 0.0),
+        );
+        let mut pool = FreeFall::default();
+        let mut expected = Vec::new();
+        for i in 0..16 {
+            for j in 0..16 {
+                let (x, z) = (-0.0775 + 0.01 * i as f64, -0.0775 + 0.01 * j as f64);
+                let down = Vec3::new(0.0, -1.0, 0.0);
+                pool.particles
+                    .push(particle(Vec3::new(x, y + 0.005, z), down, Phase::Flight));
+                if x.abs() <= 0.045 && z.abs() <= 0.05 {
+                    expected.push([x, z]);
+                }
+            }
+        }
+        let grid = pool.particles.len();
+        // Ends over the blade (x = 0.04) but crosses the face at x ≈ 0.049, past its edge.
+        pool.particles.push(particle(
+            Vec3::new(0.06, y + 0.005, 0.0),
+            Vec3::new(-2.4, -1.0, 0.0),
+            Phase::Flight,
+        ));
+        // Rising through the face from below; still running along the spill boundary.
+        pool.particles.push(particle(
+            Vec3::new(0.0, y - 0.005, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+            Phase::Flight,
+        ));
+        let run = Phase::RimRun {
+            from: Vec3::ZERO,
+            to: Vec3::ZERO,
+            progress: 0.0,
+            duration_s: 1.0,
+        };
+        pool.particles.push(particle(
+            Vec3::new(0.0, y + 0.001, 0.01),
+            Vec3::new(0.0, -1.0, 0.0),
+            run,
+        ));
+        let caught = t.catch(&mut pool, dt, g);
+        let v = 1e-7;
+        assert_eq!(expected.len(), 90);
+        assert!(
+            (caught - v * expected.len() as f64).abs() < 1e-18,
+            "{caught}"
+        );
+        assert!((t.heap.volume_m3() - caught).abs() < 1e-18);
+        assert_eq!(pool.particles.len(), grid + 3 - expected.len());
+        for p in &pool.particles[..pool.particles.len() - 3] {
+            let (x, z) = (p.position_m.x, p.position_m.z);
+            assert!(
+                x.abs() > 0.045 || z.abs() > 0.05,
+                "{p:?} over the blade, not caught"
+            );
+        }
+        // Each where it crossed: straight down, so over its own (x, z).
+        let l = &t.heap.lattice;
+        let mut want = vec![0.0; l.len()];
+        for [x, z] in &expected {
+            want[l.nearest(*x, *z)] += v / l.cell_area_m2;
+        }
+        for i in 0..l.len() {
+            assert!((t.heap.height_m[i] - want[i]).abs() < 1e-12, "point {i}");
+        }
+
+        // Raised 1 cm through a particle hovering 5 mm over the blade's old pose.
+        let mut t = tool_at(
+            ToolKind::Spatula,
+            Vec3::new(0.0, y - 0.01, 0.0),
+            Vec3::new(0.0, y, 0.0),
+        );
+        let mut pool = FreeFall::default();
+        pool.particles.push(particle(
+            Vec3::new(0.01, y - 0.005, 0.02),
+            Vec3::ZERO,
+            Phase::Flight,
+        ));
+        assert_eq!(t.catch(&mut pool, dt, g), 1e-7);
+        assert!(pool.particles.is_empty());
+    }
+
+    /// The ladle catches rice crossing its rim's plane (the bowl's depth above its bottom)
+    /// within the rim's radius, and not beyond it.
+    #[test]
+    fn falling_rice_lands_in_the_ladle_only_within_its_rim() {
+        let p = ToolParams::default();
+        let y = 0.2;
+        let rim = y + p.bowl_depth_m;
+        let mut t = tool_at(
+            ToolKind::Ladle,
+            Vec3::new(0.0, y, 0.0),
+            Vec3::new(0.0, y, 0.0),
+        );
+        let mut pool = FreeFall::default();
+        let down = Vec3::new(0.0, -1.0, 0.0);
+        let r = p.bowl_radius_m;
+        for x in [0.0, 0.9 * r, 1.1 * r] {
+            pool.particles.push(particle(
+                Vec3::new(x, rim + 0.005, 0.0),
+                down,
+                Phase::Flight,
+            ));
+        }
+        // Falling within the bowl but not to its rim's plane this step.
+        pool.particles.push(particle(
+            Vec3::new(0.0, rim + 0.05, 0.0),
+            down,
+            Phase::Flight,
+        ));
+        assert!((t.catch(&mut pool, 1.0 / 120.0, 9.81) - 2e-7).abs() < 1e-20);
+        assert_eq!(pool.particles.len(), 2);
+        assert_eq!(pool.particles[0].position_m.x, 1.1 * r);
+        assert!((t.heap.volume_m3() - 2e-7).abs() < 1e-20);
+    }
 }
