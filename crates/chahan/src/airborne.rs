@@ -603,19 +603,19 @@ mod tests {
             let c = column(&pose, Vec3::ZERO, Vec3::new(0.3, vy, 0.0), 0.0, 0.01, &pan);
             assert_eq!(c.apex_height_m(G, 1.0), 0.0);
         }
-        // The exact ballistic state.
+        // The exact ballistic state, 0.37 s after a launch at 0.2 s.
         let c = column(
             &pose,
             Vec3::ZERO,
             Vec3::new(0.3, -1.0, 0.0),
-            0.0,
+            0.2,
             0.01,
             &pan,
         );
         let t = 0.37;
-        let p = c.position_at(t, G);
+        let p = c.position_at(0.2 + t, G);
         assert!((p - Vec3::new(0.3 * t, -t - 0.5 * G * t * t, 0.0)).length() < 1e-15);
-        let v = c.velocity_at(t, G);
+        let v = c.velocity_at(0.2 + t, G);
         assert!((v - Vec3::new(0.3, -1.0 - G * t, 0.0)).length() < 1e-15);
     }
 
