@@ -677,4 +677,57 @@ mod tests {
             }
         }
     }
+
+    /// A column lands on the rice under it, not at the height of the tallest rice elsewhere:
+    /// hovering (no gravity) 0.5 mm below the top of a 5 cm pile at the wall, over a 1 cm
+    /// layer, it stays in the air; lowered to 0.5 mm under the layer's surface it lands.
+    #[test]
+    fn column_lands_on_the_rice_under_it_not_at_the_tallest_rice_elsewhere() {
+        let mut pan = pan(0.01);
+        let wall = (0..pan.lattice.len())
+            .find(|&i| pan.lattice.x[i] > 0.14)
+            .unwrap();
+        pan.height_m[wall] = 0.05;
+        let pose = rising(0.0, 0.0);
+        for (y, lands) in [(0.05 - 0.0005, false), (0.01 - 0.0005, true)] {
+            let mut air = Airborne::default();
+            let mut c = column(&pose, Vec3::new(-0.05, y, 0.0), Vec3::ZERO, 0.0, 0.01, &pan);
+            c.armed = true; // seen above the rice earlier
+            air.columns.push(c);
+            let mut ff = FreeFall::default();
+            let mut p = pan.clone();
+            let f = air.advance(0.0, &pose, DT, &pose, 0.0, &mut p, &mut ff, 7);
+            assert_eq!(f.landed_pan_m3 > 0.0, lands, "at {y} m");
+            assert_eq!(air.columns.is_empty(), lands, "at {y} m");
+        }
+    }
+
+    /// The landing's hysteresis (LANDING_SLOP_M): a column not yet seen a millimetre above
+    /// the rice under it (it leaves the floor tangentially) lands only once it is a
+    /// millimetre below that rice — 2 mm under it, it lands at once; 0.5 mm under it, it
+    /// flies on, and is armed once it rises clear.
+    #[test]
+    fn column_not_yet_clear_of_the_rice_lands_only_once_a_millimetre_below_it() {
+        let depth = 0.01;
+        let pan0 = pan(depth);
+        let pose = rising(0.0, 0.0);
+        for (below, lands) in [(0.002, true), (0.0005, false)] {
+            let mut pan = pan0.clone();
+            let mut air = Airborne::default();
+            let at = Vec3::new(0.0, depth - below, 0.0);
+            air.columns
+                .push(column(&pose, at, Vec3::ZERO, 0.0, 0.01, &pan));
+            let mut ff = FreeFall::default();
+            let f = air.advance(0.0, &pose, DT, &pose, 0.0, &mut pan, &mut ff, 7);
+            assert_eq!(f.landed_pan_m3 > 0.0, lands, "{below} m below");
+            if !lands {
+                assert!(!air.columns[0].armed);
+                air.columns[0].velocity_m_s = Vec3::new(0.0, 0.3, 0.0);
+                air.columns[0].launch_time_s = DT;
+                air.columns[0].launch_m = pose.to_world(at);
+                air.advance(DT, &pose, 2.0 * DT, &pose, 0.0, &mut pan, &mut ff, 7);
+                assert!(air.columns[0].armed, "rose 2.5 mm: clear of the rice");
+            }
+        }
+    }
 }
