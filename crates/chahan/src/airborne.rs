@@ -730,4 +730,34 @@ mod tests {
             }
         }
     }
+
+    /// A pan rising faster than the rice it threw catches it on the rice's way up: thrown at
+    /// 1 m/s from 1 mm above a layer rising at 1.5 m/s, it meets the layer when
+    /// `0.001 + (v − w) s − ½ g s² = 0`, and the landing reports the height it had reached
+    /// then, `v s − ½ g s²`, not the apex `v² / 2g` it never reached.
+    #[test]
+    fn column_caught_on_its_way_up_reports_the_height_it_reached() {
+        let (depth, w, v) = (0.01, 1.5, 1.0);
+        let mut pan = pan(depth);
+        let t0 = 0.05;
+        let mut air = Airborne::default();
+        let at = Vec3::new(0.0, depth + 0.001, 0.0);
+        air.columns.push(column(
+            &rising(w, t0),
+            at,
+            Vec3::new(0.0, v, 0.0),
+            t0,
+            0.01,
+            &pan,
+        ));
+        let mut ff = FreeFall::default();
+        let mut t = t0;
+        fly(&mut air, &mut pan, &mut ff, w, &mut t);
+        let (b, c) = (v - w, 0.001);
+        let s = (b + (b * b + 2.0 * G * c).sqrt()) / G;
+        let l = air.landings[0];
+        assert!((l.flight_time_s - s).abs() < 1e-9, "{l:?} vs {s}");
+        assert!((l.apex_m - (v * s - 0.5 * G * s * s)).abs() < 1e-9, "{l:?}");
+        assert!(l.apex_m < 0.1 * v * v / (2.0 * G));
+    }
 }
