@@ -489,8 +489,9 @@ mod tests {
 
     /// A column that leaves the floor's footprint becomes one free-fall particle with its
     /// exact ballistic state at the start of that step and all its volume (drawn as one clump
-    /// of its volume, `H_m ∛(V / (A H_m))`): over the rim it is outside the pan, below the rim
-    /// it met the wall from inside and stays in the pan; one flown higher than
+    /// of its volume, `H_m ∛(V / (A H_m))`): over the rim (above it at either end of the
+    /// step) it is outside the pan, below the rim it met the wall from inside and stays in
+    /// the pan; one flown higher than
     /// [`MAX_CATCH_HEIGHT_M`], and one over the rim of a pan turned upside down, are handed
     /// over above the floor too.
     #[test]
@@ -510,6 +511,13 @@ mod tests {
                 Vec3::new(1.0, 0.3, 0.0),
                 false,
                 true,
+            ),
+            // Above the rim at the last check, below it once past the wall: over the rim.
+            (
+                Vec3::new(0.155, 0.07, 0.0),
+                Vec3::new(1.0, -1.2, 0.0),
+                false,
+                false,
             ),
             (
                 Vec3::new(0.0, 0.0, 0.0),
