@@ -768,4 +768,34 @@ mod tests {
         assert!((l.apex_m - (v * s - 0.5 * G * s * s)).abs() < 1e-9, "{l:?}");
         assert!(l.apex_m < 0.1 * v * v / (2.0 * G));
     }
+
+    /// A column flying on its side (axis along x or z, a pan turned over its edge) is drawn
+    /// as grains along that axis, jittered across it only, never a NaN.
+    #[test]
+    fn column_on_its_side_is_drawn_along_its_axis() {
+        let pan = pan(0.0);
+        let spacing = pan.lattice.spacing_m;
+        let d = spacing * GRAIN_DIAMETER_FRACTION;
+        let pose = rising(0.0, 0.0);
+        for axis in [Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, -1.0)] {
+            let mut air = Airborne::default();
+            let base = Vec3::new(0.0, 0.1, 0.0);
+            let mut c = column(&pose, base, Vec3::ZERO, 0.0, 3.0 * d, &pan);
+            c.normal = axis;
+            air.columns.push(c);
+            air.draw(&pan, &pose, 3);
+            assert_eq!(air.render.len(), 3 * 4);
+            for (g, grain) in air.render.chunks(4).enumerate() {
+                let p = Vec3::new(grain[0] as f64, grain[1] as f64, grain[2] as f64);
+                let on_axis = base + axis * (d * (g as f64 + 0.5));
+                let off = p - on_axis;
+                assert!(off.is_finite(), "{axis:?}: {p:?}");
+                assert!(
+                    off.dot(axis).abs() < 1e-6,
+                    "{axis:?}: {off:?} along the axis"
+                );
+                assert!(off.length() <= 0.25 * spacing * 1.5, "{axis:?}: {off:?}");
+            }
+        }
+    }
 }
