@@ -640,15 +640,22 @@ mod tests {
         let r = pan.container.inradius_m();
         let mut air = Airborne::default();
         // (base x, column height): mid-pan thin, thick and very tall; at the wall.
-        let cols = [
-            (0.0, 0.2 * d),
-            (0.02, 3.5 * d),
-            (-0.05, 40.0 * d),
-            (r - 0.001, 2.0 * d),
+        // Near the wall: 1 mm inside it, and eight 4-grain columns round the pan 0.7 spacings
+        // inside it (a grain jittered towards the wall may come within half a grain of it).
+        let near = r - 0.7 * pan.lattice.spacing_m;
+        let mut cols = vec![
+            (0.0, 0.0, 0.2 * d),
+            (0.02, 0.0, 3.5 * d),
+            (-0.05, 0.0, 40.0 * d),
+            (r - 0.001, 0.0, 2.0 * d),
         ];
-        for (x, h) in cols {
-            let mut c = column(&pose, Vec3::new(x, 0.002, 0.0), Vec3::ZERO, 0.0, h, &pan);
-            c.base_m = pose.to_world(Vec3::new(x, 0.002, 0.0));
+        for k in 0..8 {
+            let (s, c) = libm::sincos(k as f64 * core::f64::consts::FRAC_PI_4);
+            cols.push((near * c, near * s, 4.0 * d));
+        }
+        for &(x, z, h) in &cols {
+            let mut c = column(&pose, Vec3::new(x, 0.002, z), Vec3::ZERO, 0.0, h, &pan);
+            c.base_m = pose.to_world(Vec3::new(x, 0.002, z));
             air.columns.push(c);
         }
         air.draw(&pan, &pose, 3);
@@ -659,12 +666,13 @@ mod tests {
             .collect();
         let counts: Vec<usize> = cols
             .iter()
-            .map(|&(_, h)| ((h / d).ceil() as usize).clamp(1, MAX_GRAINS_PER_COLUMN))
+            .map(|&(_, _, h)| ((h / d).ceil() as usize).clamp(1, MAX_GRAINS_PER_COLUMN))
             .collect();
-        assert_eq!(counts, [1, 4, MAX_GRAINS_PER_COLUMN, 2]);
+        assert_eq!(counts[..4], [1, 4, MAX_GRAINS_PER_COLUMN, 2]);
         assert_eq!(grains.len(), counts.iter().sum::<usize>());
         let mut k = 0;
-        for (j, &(x, h)) in cols.iter().enumerate() {
+        let mut at_margin = 0;
+        for (j, &(x, z, h)) in cols.iter().enumerate() {
             let n = counts[j];
             for g in 0..n {
                 let [gx, gy, gz, gd] = grains[k];
@@ -674,16 +682,23 @@ mod tests {
                 assert!((gd - d).abs() < 1e-6 * d, "{at}");
                 assert!((gy - (0.002 + up)).abs() < 1e-6, "{at}");
                 assert!(gy - 0.002 >= 0.5 * d - 1e-6, "{at}");
-                let across = libm::hypot(gx - x, gz);
+                let across = libm::hypot(gx - x, gz - z);
                 let inside = pan.container.inside_distance(gx, gz);
                 if x < 0.9 * r {
                     assert!(across <= 0.5 * pan.lattice.spacing_m * 1.5, "{at}");
                 }
                 if gy < pan.container.wall_height_m() {
                     assert!(inside >= 0.5 * d - 1e-6, "{at}: {inside} inside");
+                    if j >= 4 && (inside - 0.5 * d).abs() < 1e-6 {
+                        at_margin += 1; // kept off the wall
+                    }
                 }
             }
         }
+        assert!(
+            at_margin > 0,
+            "no grain of the columns near the wall needed keeping off it"
+        );
     }
 
     /// A column lands on the rice under it, not at the height of the tallest rice elsewhere:
@@ -797,5 +812,41 @@ mod tests {
                 assert!(off.length() <= 0.25 * spacing * 1.5, "{axis:?}: {off:?}");
             }
         }
+    }
+
+    /// The jitter fills the column's cross-section, a spacing square, whatever way its axis
+    /// leans: on a column leaning 40° (twelve grains, twice over) some grain lies more than
+    /// 0.22 spacings off the axis (the square reaches 0.35), and none further than the
+    /// square's corner.
+    #[test]
+    fn jitter_spans_the_column_cross_section_on_a_leaning_axis() {
+        let pan = pan(0.0);
+        let spacing = pan.lattice.spacing_m;
+        let d = spacing * GRAIN_DIAMETER_FRACTION;
+        let pose = rising(0.0, 0.0);
+        let (s, c) = libm::sincos(40f64.to_radians());
+        let axis = Vec3::new(s, c, 0.0);
+        let mut air = Airborne::default();
+        let bases = [Vec3::new(-0.05, 0.1, 0.0), Vec3::new(0.0, 0.1, -0.05)];
+        for base in bases {
+            let mut col = column(&pose, base, Vec3::ZERO, 0.0, 12.0 * d, &pan);
+            col.normal = axis;
+            air.columns.push(col);
+        }
+        air.draw(&pan, &pose, 11);
+        let mut widest = 0.0f64;
+        for (k, grain) in air.render.chunks(4).enumerate() {
+            let (base, g) = (bases[k / 12], k % 12);
+            let p = Vec3::new(grain[0] as f64, grain[1] as f64, grain[2] as f64);
+            let off = p - (base + axis * (d * (g as f64 + 0.5)));
+            assert!(off.dot(axis).abs() < 1e-6, "{off:?}");
+            assert!(off.length() <= 0.5 * spacing * core::f64::consts::FRAC_1_SQRT_2 + 1e-6);
+            widest = widest.max(off.length());
+        }
+        assert!(
+            widest > 0.22 * spacing,
+            "widest jitter {} spacings",
+            widest / spacing
+        );
     }
 }
