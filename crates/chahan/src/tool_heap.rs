@@ -614,3 +614,358 @@ pub fn stamp(heap: &mut Heap, x: f64, z: f64, volume_m3: f64, profile: impl Fn(f
     }
     heap.disturbed = true;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::container::Container;
+    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::math::Quat;
+
+    fn heap(c: Container, spec: LatticeSpec) -> Heap {
+        let l = Lattice::new(&c, spec).unwrap();
+        Heap::new(c, l)
+    }
+
+    fn plate() -> Heap {
+        heap(Container::plate(), LatticeSpec::Ring { rings: 12 })
+    }
+
+    /// A stamp adds exactly the volume asked for, with every height in proportion to the
+    /// profile at its point; a profile that meets no lattice point puts it all on the
+    /// nearest point.
+    #[test]
+    fn stamp_adds_exactly_the_volume_in_the_shape_of_its_profile() {
+        let mut p = plate();
+        p.disturbed = false;
+        let (x, z, v) = (0.02, -0.01, 5e-5);
+        let profile = |r2: f64| (0.04f64 * 0.04 - r2).max(0.0);
+        stamp(&mut p, x, z, v, profile);
+        assert!((p.volume_m3() / v - 1.0).abs() < 1e-12, "{}", p.volume_m3());
+        let l = &p.lattice;
+        let w = |i: usize| profile((l.x[i] - x).powi(2) + (l.z[i] - z).powi(2));
+        let peak = (0..l.len()).max_by(|&a, &b| w(a).total_cmp(&w(b))).unwrap();
+        for i in 0..l.len() {
+            let expected = p.height_m[peak] * w(i) / w(peak);
+            assert!((p.height_m[i] - expected).abs() < 1e-15, "{i}");
+        }
+        assert!(p.disturbed);
+        // Narrower than the lattice: all on the nearest point.
+        let mut p = plate();
+        stamp(&mut p, x, z, v, |r2| if r2 < 1e-12 { 1.0 } else { 0.0 });
+        let k = p.lattice.nearest(x, z);
+        assert!((p.height_m[k] * p.lattice.cell_area_m2 / v - 1.0).abs() < 1e-12);
+        assert_eq!(p.height_m.iter().filter(|&&f| f > 0.0).count(), 1);
+    }
+
+    struct Kitchen {
+        pan: Heap,
+        plate: Heap,
+        counter: Heap,
+        poses: [PanPose; 3],
+        free_fall: FreeFall,
+    }
+
+    impl Kitchen {
+        /// The pan at the origin, the plate 0.4 m along +x, the counter 0.1 m below both.
+        fn new() -> Self {
+            let counter =
+                Container::new(&[[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]], 0.0).unwrap();
+            Kitchen {
+                pan: heap(Container::round_pan(), LatticeSpec::Ring { rings: 10 }),
+                plate: plate(),
+                counter: heap(counter, LatticeSpec::Square { spacing_m: 0.02 }),
+                poses: [
+                    PanPose::new(Vec3::ZERO, Quat::IDENTITY),
+                    PanPose::new(Vec3::new(0.4, 0.0, 0.0), Quat::IDENTITY),
+                    PanPose::new(Vec3::new(0.0, -0.1, 0.0), Quat::IDENTITY),
+                ],
+                free_fall: FreeFall::default(),
+            }
+        }
+
+        fn bodies(&mut self) -> ToolBodies<'_> {
+            ToolBodies {
+                pan: &mut self.pan,
+                pan_pose: &self.poses[0],
+                plate: &mut self.plate,
+                plate_pose: &self.poses[1],
+                counter: &mut self.counter,
+                counter_pose: &self.poses[2],
+                free_fall: &mut self.free_fall,
+            }
+        }
+    }
+
+    /// A full ladle turned over at `at` (world), its bowl's rice 1 cm deep everywhere.
+    fn turned_ladle(k: &Kitchen, at: Vec3) -> Tool {
+        let pose = PanPose::new(at, Quat::from_axis_angle(Vec3::new(1.0, 0.0, 0.0), 3.0));
+        let mut t = Tool::new(
+            ToolKind::Ladle,
+            ToolParams::default(),
+            pose,
+            &Params::default(),
+            k.poses[0],
+            k.poses[1],
+        );
+        t.heap.height_m.iter_mut().for_each(|f| *f = 0.01);
+        t
+    }
+
+    /// The packed block keeps the bowl's shape: a spherical cap of rim radius `a` and depth
+    /// `d` (sphere radius `R = (a² + d²) / 2d`) turned over stands `d − (R − √(R² − r²))` at
+    /// `r` from the point under the bowl's centre. Over the plate it lands there whole, and the
+    /// plate's rice is packed from then on; over the pan it goes into the pan (and counts as
+    /// the pan's); over neither, onto the counter. The ladle is left empty.
+    #[test]
+    fn ladle_turned_over_lets_its_rice_go_as_one_dome_onto_what_is_below() {
+        let p = ToolParams::default();
+        let (a, d) = (p.bowl_radius_m, p.bowl_depth_m);
+        let r_s = (a * a + d * d) / (2.0 * d);
+        let cap = |r2: f64| {
+            if r2 < a * a {
+                d - (r_s - (r_s * r_s - r2).sqrt())
+            } else {
+                0.0
+            }
+        };
+        for (at, body) in [
+            (Vec3::new(0.41, 0.12, 0.01), 1),
+            (Vec3::new(-0.03, 0.12, 0.02), 0),
+            (Vec3::new(-0.4, 0.12, 0.3), 2),
+        ] {
+            let mut k = Kitchen::new();
+            let mut t = turned_ladle(&k, at);
+            let v = t.volume_m3();
+            assert!(v > 0.0);
+            let into_pan = t.release(&mut k.bodies());
+            assert_eq!(t.volume_m3(), 0.0);
+            assert_eq!(t.stats.released_m3, v);
+            let centre = t.pose.to_world(Vec3::new(0.0, 0.5 * d, 0.0));
+            let (h, pose) = match body {
+                0 => (&k.pan, k.poses[0]),
+                1 => (&k.plate, k.poses[1]),
+                _ => (&k.counter, k.poses[2]),
+            };
+            assert!((h.volume_m3() / v - 1.0).abs() < 1e-12, "body {body}");
+            assert_eq!(into_pan, if body == 0 { v } else { 0.0 });
+            assert_eq!(t.plate_packed, body == 1);
+            assert_eq!(
+                k.plate.packed_repose_angle_rad,
+                (body == 1).then_some(p.packed_repose_angle_rad)
+            );
+            let c = pose.to_local(centre);
+            let l = &h.lattice;
+            let w = |i: usize| cap((l.x[i] - c.x).powi(2) + (l.z[i] - c.z).powi(2));
+            let peak = (0..l.len()).max_by(|&x, &y| w(x).total_cmp(&w(y))).unwrap();
+            assert!(w(peak) > 0.9 * d, "body {body}");
+            for i in 0..l.len() {
+                let expected = h.height_m[peak] * w(i) / w(peak);
+                assert!(
+                    (h.height_m[i] - expected).abs() < 1e-12,
+                    "body {body} point {i}"
+                );
+            }
+        }
+    }
+
+    /// The ladle's packed rice holds at the packed angle, the blade's loose rice at θ; the
+    /// tool's rice counts in the heap, on its way off (carry, particles) in the air; emptying
+    /// the tool leaves nothing anywhere on it.
+    #[test]
+    fn tool_books_its_rice_and_empties_completely() {
+        let k = Kitchen::new();
+        let sim = Params::default();
+        let mut t = turned_ladle(&k, Vec3::new(0.0, 0.2, 0.0));
+        assert_eq!(t.repose_angle_rad(&sim), t.params.packed_repose_angle_rad);
+        let v = t.heap.volume_m3();
+        assert_eq!(t.volume_m3(), v);
+        t.heap.spill_carry_m3[0] = 1e-7;
+        t.fall.particles.push(crate::free_fall::Particle {
+            position_m: Vec3::ZERO,
+            velocity_m_s: Vec3::ZERO,
+            volume_m3: 2e-7,
+            diameter_m: 0.005,
+            phase: Phase::Flight,
+            previous_local_m: Vec3::ZERO,
+            inside_pan: false,
+        });
+        assert!((t.air_m3() - 3e-7).abs() < 1e-20);
+        t.heap.previous_height_m.iter_mut().for_each(|f| *f = 0.01);
+        t.plate_packed = true;
+        t.empty();
+        assert_eq!((t.volume_m3(), t.air_m3()), (0.0, 0.0));
+        assert!(t.heap.previous_height_m.iter().all(|&f| f == 0.0));
+        assert!(!t.plate_packed && t.fall.particles.is_empty());
+        let blade = Tool::new(
+            ToolKind::Spatula,
+            ToolParams::default(),
+            k.poses[0],
+            &sim,
+            k.poses[0],
+            k.poses[1],
+        );
+        assert_eq!(blade.repose_angle_rad(&sim), sim.repose_angle_rad);
+        assert_eq!(blade.kind(), ToolKind::Spatula);
+        assert!(
+            blade.pan_ceiling().is_none(),
+            "not in the pan before its first step"
+        );
+    }
+
+    fn particle(at: Vec3, v: Vec3, phase: Phase) -> crate::free_fall::Particle {
+        crate::free_fall::Particle {
+            position_m: at,
+            velocity_m_s: v,
+            volume_m3: 1e-7,
+            diameter_m: 0.005,
+            phase,
+            previous_local_m: Vec3::ZERO,
+            inside_pan: false,
+        }
+    }
+
+    /// A level tool at `at` (world), last seen at `was`.
+    fn tool_at(kind: ToolKind, was: Vec3, at: Vec3) -> Tool {
+        let k = Kitchen::new();
+        let mut t = Tool::new(
+            kind,
+            ToolParams::default(),
+            PanPose::new(was, Quat::IDENTITY),
+            &Params::default(),
+            k.poses[0],
+            k.poses[1],
+        );
+        t.pose = PanPose::new(at, Quat::IDENTITY);
+        t
+    }
+
+    /// Rice falling onto the blade lands on it where its exact flight over the step
+    /// (`x + v dt + ½ g dt²`, relative to the blade's move) crosses the blade's top face, if
+    /// that point is over the blade's outline (0.09 m × 0.10 m): a grid of particles 5 mm
+    /// above it falling at 1 m/s is caught exactly over the outline, each deposited whole at
+    /// its crossing; one whose path ends over the blade but crosses the face beyond its edge
+    /// is not caught, nor one rising through it from below, nor one still running to a rim;
+    /// and a blade raised through a hovering particle catches it.
+    #[test]
+    fn falling_rice_lands_on_the_blade_where_its_flight_crosses_the_top_face() {
+        let (dt, g) = (1.0 / 120.0, 9.81);
+        let y = 0.1;
+        let mut t = tool_at(
+            ToolKind::Spatula,
+            Vec3::new(0.0, y, 0.0),
+            Vec3::new(0.0, y, 0.0),
+        );
+        let mut pool = FreeFall::default();
+        let mut expected = Vec::new();
+        for i in 0..16 {
+            for j in 0..16 {
+                let (x, z) = (-0.0775 + 0.01 * i as f64, -0.0775 + 0.01 * j as f64);
+                let down = Vec3::new(0.0, -1.0, 0.0);
+                pool.particles
+                    .push(particle(Vec3::new(x, y + 0.005, z), down, Phase::Flight));
+                if x.abs() <= 0.045 && z.abs() <= 0.05 {
+                    expected.push([x, z]);
+                }
+            }
+        }
+        let grid = pool.particles.len();
+        // Ends over the blade (x = 0.04) but crosses the face at x ≈ 0.049, past its edge.
+        pool.particles.push(particle(
+            Vec3::new(0.06, y + 0.005, 0.0),
+            Vec3::new(-2.4, -1.0, 0.0),
+            Phase::Flight,
+        ));
+        // Rising through the face from below; still running along the spill boundary.
+        pool.particles.push(particle(
+            Vec3::new(0.0, y - 0.005, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+            Phase::Flight,
+        ));
+        let run = Phase::RimRun {
+            from: Vec3::ZERO,
+            to: Vec3::ZERO,
+            progress: 0.0,
+            duration_s: 1.0,
+        };
+        pool.particles.push(particle(
+            Vec3::new(0.0, y + 0.001, 0.01),
+            Vec3::new(0.0, -1.0, 0.0),
+            run,
+        ));
+        let caught = t.catch(&mut pool, dt, g);
+        let v = 1e-7;
+        assert_eq!(expected.len(), 90);
+        assert!(
+            (caught - v * expected.len() as f64).abs() < 1e-18,
+            "{caught}"
+        );
+        assert!((t.heap.volume_m3() - caught).abs() < 1e-18);
+        assert_eq!(pool.particles.len(), grid + 3 - expected.len());
+        for p in &pool.particles[..pool.particles.len() - 3] {
+            let (x, z) = (p.position_m.x, p.position_m.z);
+            assert!(
+                x.abs() > 0.045 || z.abs() > 0.05,
+                "{p:?} over the blade, not caught"
+            );
+        }
+        // Each where it crossed: straight down, so over its own (x, z).
+        let l = &t.heap.lattice;
+        let mut want = vec![0.0; l.len()];
+        for [x, z] in &expected {
+            want[l.nearest(*x, *z)] += v / l.cell_area_m2;
+        }
+        for i in 0..l.len() {
+            assert!((t.heap.height_m[i] - want[i]).abs() < 1e-12, "point {i}");
+        }
+
+        // Raised 1 cm through a particle hovering 5 mm over the blade's old pose.
+        let mut t = tool_at(
+            ToolKind::Spatula,
+            Vec3::new(0.0, y - 0.01, 0.0),
+            Vec3::new(0.0, y, 0.0),
+        );
+        let mut pool = FreeFall::default();
+        pool.particles.push(particle(
+            Vec3::new(0.01, y - 0.005, 0.02),
+            Vec3::ZERO,
+            Phase::Flight,
+        ));
+        assert_eq!(t.catch(&mut pool, dt, g), 1e-7);
+        assert!(pool.particles.is_empty());
+    }
+
+    /// The ladle catches rice crossing its rim's plane (the bowl's depth above its bottom)
+    /// within the rim's radius, and not beyond it.
+    #[test]
+    fn falling_rice_lands_in_the_ladle_only_within_its_rim() {
+        let p = ToolParams::default();
+        let y = 0.2;
+        let rim = y + p.bowl_depth_m;
+        let mut t = tool_at(
+            ToolKind::Ladle,
+            Vec3::new(0.0, y, 0.0),
+            Vec3::new(0.0, y, 0.0),
+        );
+        let mut pool = FreeFall::default();
+        let down = Vec3::new(0.0, -1.0, 0.0);
+        let r = p.bowl_radius_m;
+        for x in [0.0, 0.9 * r, 1.1 * r] {
+            pool.particles.push(particle(
+                Vec3::new(x, rim + 0.005, 0.0),
+                down,
+                Phase::Flight,
+            ));
+        }
+        // Falling within the bowl but not to its rim's plane this step.
+        pool.particles.push(particle(
+            Vec3::new(0.0, rim + 0.05, 0.0),
+            down,
+            Phase::Flight,
+        ));
+        assert!((t.catch(&mut pool, 1.0 / 120.0, 9.81) - 2e-7).abs() < 1e-20);
+        assert_eq!(pool.particles.len(), 2);
+        assert_eq!(pool.particles[0].position_m.x, 1.1 * r);
+        assert!((t.heap.volume_m3() - 2e-7).abs() < 1e-20);
+    }
+}
