@@ -218,11 +218,12 @@ pub fn flow(
             let u = hj - hi;
             let drop = a + c * u; // e_i − e_j
             let excess = drop * drop - sin2 * (d2 + u * u);
-            if excess > 0.0 {
+            let (from_h, sign) = if drop > 0.0 { (hi, 1.0) } else { (hj, -1.0) };
+            // Bare floor steeper than θ has nothing to move: test that before the square root.
+            if excess > 0.0 && from_h > 0.0 {
                 // sqrt is exact in IEEE 754: the same bits natively and in WebAssembly.
                 let over = drop.abs() - (sin2 * (d2 + u * u)).sqrt();
-                let (from_h, sign) = if drop > 0.0 { (hi, 1.0) } else { (hj, -1.0) };
-                if over > tolerance_m * 0.5 && from_h > 0.0 {
+                if over > tolerance_m * 0.5 {
                     worst = larger(worst, over);
                     let u_target = limit_root(a, c, sin2, d2, u, sign)
                         .unwrap_or_else(|| u + sign * over / rise);
