@@ -17,7 +17,9 @@ use crate::spill_boundary::{height_a, height_b, BoundaryA};
 /// A point's carry that grows by less than this fraction of a particle per
 /// [`REFERENCE_FRAME_S`] has stopped spilling: its last fraction of a particle is let go (or
 /// given back) rather than waiting for ever. Measured per reference frame so that the rule
-/// does not depend on the step rate; 2 % per frame is a trickle no eye follows.
+/// does not depend on the step rate; 2 % per frame is a trickle no eye follows. A carry fed
+/// by rice still draining to the rim (`spill_boundary::drain_towards_rim`) has not stopped,
+/// however slowly it grows: its slow end would otherwise leave as a crumb every frame.
 pub const STALLED_GROWTH_FRACTION: f64 = 0.02;
 
 /// A stalled carry smaller than this fraction of a particle is a crumb: drawn, it would be a
@@ -90,6 +92,10 @@ pub struct FreeFall {
     /// particle per 1/60 s has (nearly) stopped spilling, and its fraction of a particle leaves as a
     /// smaller one instead of waiting at the rim.
     last_carry_m3: Vec<f64>,
+    /// Scratch of `emit`: each point's carry still draining to the rim, and this step's
+    /// spills moved to the rim (from, to, m³).
+    draining: Vec<bool>,
+    moves: Vec<(usize, usize, f64)>,
     /// x, y, z (world, m) and diameter (m) per particle.
     pub render: Vec<f32>,
     /// Where the particles emitted in the last step leave over the rim: (x, z) on the rim, pan
@@ -166,6 +172,28 @@ fn downhill_rim(
     (best.0, best.1)
 }
 
+/// Where rice spilled at lattice point `i` crosses the rim: over boundary A downhill
+/// ([`downhill_rim`]), over boundary B (3.7, 3.8) at the nearest rim. Returns the edge and the
+/// rim point (x, z), pan frame, m.
+fn crossing(
+    pan: &Heap,
+    a: &BoundaryA,
+    tan_theta: f64,
+    flow_depth_m: f64,
+    i: usize,
+) -> (usize, [f64; 2]) {
+    let (x, z) = (pan.lattice.x[i], pan.lattice.z[i]);
+    let k_s = pan.container.wall_height_m();
+    let over_a = height_a(&pan.container, a, x, z)
+        < height_b(pan.lattice.edge_distance_m[i], tan_theta, k_s);
+    if over_a {
+        downhill_rim(&pan.container, a, flow_depth_m, x, z)
+    } else {
+        let edge = pan.container.nearest_edge(x, z);
+        (edge, pan.container.edges()[edge].closest_point(x, z))
+    }
+}
+
 impl FreeFall {
     pub fn volume_m3(&self) -> f64 {
         self.particles.iter().map(|p| p.volume_m3).sum()
@@ -174,7 +202,12 @@ impl FreeFall {
     /// Turns each point's carry into particles of one particle volume `A·H_m` or a small clump
     /// (3.12: the fraction of a particle stays in the carry for the next step). Rice over
     /// boundary A crosses the rim where the flowing layer, `flow_depth_m` thick, reaches it
-    /// (`downhill_rim`). Returns the volume of crumbs given back to the pan's heightfield, m³.
+    /// (`downhill_rim`). With `collect_at_rim` (the pan, whose spill drains to the rim,
+    /// `spill_boundary::drain_towards_rim`) what spilled this step is first added to the carry
+    /// of the point nearest to where it crosses the rim: a drain spreads a spill over many
+    /// points, each of which alone would take seconds to fill one particle, while a few rim
+    /// points fill whole ones at the rate rice leaves. Returns the volume of crumbs given back
+    /// to the pan's heightfield, m³.
     #[allow(clippy::too_many_arguments)]
     pub fn emit(
         &mut self,
@@ -189,6 +222,7 @@ impl FreeFall {
         stream: u64,
         dt_s: f64,
         flow_depth_m: f64,
+        collect_at_rim: bool,
     ) -> f64 {
         let mut returned = 0.0;
         self.crossings.clear();
@@ -196,15 +230,47 @@ impl FreeFall {
         let unit = pan.lattice.cell_area_m2 * h_m;
         let tan_theta = libm::tan(repose_angle_rad);
         let k_s = pan.container.wall_height_m();
-        self.last_carry_m3.resize(pan.lattice.len(), 0.0);
-        for i in 0..pan.lattice.len() {
+        let n = pan.lattice.len();
+        self.last_carry_m3.resize(n, 0.0);
+        // A point whose rice is still on its way to the rim (`drain_towards_rim`) has not
+        // stopped spilling, however slowly it now spills.
+        self.draining.clear();
+        self.draining.extend((0..n).map(|i| {
+            pan.spill_held_m[i] > 0.0
+                && pan.height_m[i] > pan.spill_boundary_m[i] - pan.spill_held_m[i]
+        }));
+        if collect_at_rim {
+            // What spilled this step joins the carry of the point nearest to where it crosses
+            // the rim, draining with it: the rim collects a spill that drains from many points
+            // into whole particles, where each point alone would take seconds to fill one.
+            // Gathered first, then added, so that the result does not depend on the order.
+            self.moves.clear();
+            for i in 0..n {
+                let grown = pan.spill_carry_m3[i] - self.last_carry_m3[i];
+                if grown > 0.0 {
+                    let (_, rim) = crossing(pan, a, tan_theta, flow_depth_m, i);
+                    let j = pan.lattice.nearest(rim[0], rim[1]);
+                    if j != i {
+                        self.moves.push((i, j, grown));
+                    }
+                }
+            }
+            for &(i, _, _) in &self.moves {
+                pan.spill_carry_m3[i] = self.last_carry_m3[i];
+            }
+            for &(i, j, grown) in &self.moves {
+                pan.spill_carry_m3[j] += grown;
+                self.draining[j] |= self.draining[i];
+            }
+        }
+        for i in 0..n {
             let mut draw = 0u64;
             // A point that stopped spilling (or has no rice left) lets its last fraction of a
-            // particle go as a smaller one.
-            // growth per reference frame, so that the rule does not depend on the step rate
-            let stalled = (pan.spill_carry_m3[i] - self.last_carry_m3[i]) * REFERENCE_FRAME_S
-                / dt_s
-                < STALLED_GROWTH_FRACTION * unit;
+            // particle go as a smaller one; one still draining waits for whole particles.
+            // Growth per reference frame, so that the rule does not depend on the step rate.
+            let stalled = !self.draining[i]
+                && (pan.spill_carry_m3[i] - self.last_carry_m3[i]) * REFERENCE_FRAME_S / dt_s
+                    < STALLED_GROWTH_FRACTION * unit;
             // Room for it below the point's spill boundary: a crumb put back above `K` would
             // spill again next step, and back again, for ever (issue 8 found that cycle, two
             // particles' worth carried to and fro at rest). Crumbs of rounding size (a
@@ -227,7 +293,8 @@ impl FreeFall {
                 pan.spill_carry_m3[i] = 0.0;
                 returned += c;
             }
-            let emptied = (stalled || pan.height_m[i] <= 0.0) && pan.spill_carry_m3[i] > 0.0;
+            let emptied = (stalled || (pan.height_m[i] <= 0.0 && !self.draining[i]))
+                && pan.spill_carry_m3[i] > 0.0;
             while pan.spill_carry_m3[i] >= unit || (emptied && pan.spill_carry_m3[i] > 0.0) {
                 let whole = ((pan.spill_carry_m3[i] / unit) as u32).max(1);
                 let full = self.particles.len() >= capacity;
@@ -251,14 +318,7 @@ impl FreeFall {
                     pan.spill_carry_m3[i] - volume
                 };
                 let (x, z) = (pan.lattice.x[i], pan.lattice.z[i]);
-                let over_a = height_a(&pan.container, a, x, z)
-                    < height_b(pan.lattice.edge_distance_m[i], tan_theta, k_s);
-                let (edge, rim) = if over_a {
-                    downhill_rim(&pan.container, a, flow_depth_m, x, z)
-                } else {
-                    let edge = pan.container.nearest_edge(x, z);
-                    (edge, pan.container.edges()[edge].closest_point(x, z))
-                };
+                let (edge, rim) = crossing(pan, a, tan_theta, flow_depth_m, i);
                 let e = pan.container.edges()[edge];
                 self.crossings.push([rim[0], rim[1], volume]);
                 let diameter = h_m * libm::cbrt(volume / unit);

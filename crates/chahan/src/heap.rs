@@ -22,6 +22,9 @@ pub struct Heap {
     pub previous_height_m: Vec<f64>,
     /// Spill boundary `K_ij` of the last step, m (3.9); +∞ where nothing spills.
     pub spill_boundary_m: Vec<f64>,
+    /// Rice standing above `K` that is still on its way to the rim, m of height (0 where none;
+    /// `spill_boundary::drain_towards_rim`): the point is still spilling.
+    pub spill_held_m: Vec<f64>,
     /// Existence-probability decision per point: 0 not drawn, 1 drawn, [`UNDECIDED`].
     pub drawn: Vec<u8>,
     /// Height at which to draw the mesh at each point, m (3.1, 3.2, Figs 3.5, 3.6).
@@ -46,6 +49,7 @@ impl Heap {
             height_m: vec![0.0; n],
             previous_height_m: vec![0.0; n],
             spill_boundary_m: vec![f64::INFINITY; n],
+            spill_held_m: vec![0.0; n],
             drawn: vec![UNDECIDED; n],
             mesh_height_m: vec![0.0; n],
             ep_particles: Vec::with_capacity(4 * n),

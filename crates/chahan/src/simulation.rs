@@ -518,6 +518,18 @@ impl Simulation {
                 p.repose_angle_rad,
                 &mut self.pan.spill_boundary_m,
             );
+            if self.config.model == Model::Thesis {
+                spill_boundary::drain_towards_rim(
+                    &self.pan.container,
+                    &self.pan.lattice,
+                    &a,
+                    &self.pan.height_m,
+                    p.avalanche_speed_m_s,
+                    dt_s,
+                    &mut self.pan.spill_boundary_m,
+                    &mut self.pan.spill_held_m,
+                );
+            }
         }
         self.tool_enter(dt_s);
         // The repose collapse is our extension: neither the printed model nor reference [14]'s.
@@ -724,6 +736,7 @@ impl Simulation {
             self.step_index.wrapping_mul(4) + 3,
             dt_s,
             p.flow_depth_m,
+            self.config.model == Model::Thesis,
         );
         let landed = self.free_fall.advance(
             dt_s,

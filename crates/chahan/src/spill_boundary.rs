@@ -105,6 +105,63 @@ pub fn spill_boundary(
     }
 }
 
+/// The drain's rate never falls below that of a layer this deep, m (`drain_towards_rim`): the
+/// excess `e` at a point drains as `de/dt = −(u/r)(e + ε)`, not `−(u/r) e`, so it is gone in
+/// the finite time `(r/u) ln(1 + e₀/ε)` instead of trickling for ever. The exponential's tail
+/// has no physical meaning (it stands in for the travel time `r/u` of a layer that arrives,
+/// all of it, in finite time); left to run it kept a resting pan spilling for the rest of the
+/// run, a trickle that became crumbs in the air or rice waiting at the rim, and the pan never
+/// fell asleep. 0.3 mm is a tenth of a grain of rice across, no layer at all. Larger values
+/// end the drain sooner but shorten it for every spill, and the shaking test's lattice
+/// dependence grows with them (331 against 2107 points: 1.091 at 0.3 mm, 1.099 at 0.5 mm,
+/// 1.106 at 1 mm); below 0.2 mm the drain no longer ends within a 4 s hold.
+pub const DRAIN_END_DEPTH_M: f64 = 3e-4;
+
+/// The spill drains at the avalanche's speed (our extension of 3.11): rice standing above `K`
+/// (3.9) does not vanish at once, as 3.11 has it, but runs to the rim first. Its excess `e`
+/// over `K` at a point drains as `de/dt = −(u/r)(e + ε)`, solved exactly over the step:
+/// `e ← (e + ε) exp(−Δt u / r) − ε`, and none once that is ≤ 0. `r` is the point's distance
+/// to the lowest rim edge (where boundary A, 3.4–3.6, pours out; at least half a spacing), `u`
+/// the avalanche's speed: rice a distance `r` from the rim takes about `r / u` to get there;
+/// `ε` is [`DRAIN_END_DEPTH_M`]. Raises `boundary_m` to `K + ` what is still held, so that
+/// 3.11 and the collapse's lip pour only what has drained, and writes what is held to
+/// `held_m` (0 where nothing is): the point is still spilling, which the free-fall emission
+/// needs to know (`FreeFall::emit`). An excess over a fixed `K` leaves on the same time course
+/// at any step rate and any lattice spacing.
+///
+/// Without it, whatever a step's push or a turn of `K` left above `K` spilled within that step,
+/// and the push, judged per step against a `K` placed by the low-passed force
+/// (`Params::flow_filter_s`), made shaking spill differently at 60 and 240 Hz (0.81 against
+/// 0.73 of the serving kept) and on 331 and 2107 points (0.73 and 0.85).
+#[allow(clippy::too_many_arguments)]
+pub fn drain_towards_rim(
+    container: &Container,
+    lattice: &Lattice,
+    a: &BoundaryA,
+    height_m: &[f64],
+    avalanche_speed_m_s: f64,
+    dt_s: f64,
+    boundary_m: &mut [f64],
+    held_m: &mut [f64],
+) {
+    let rim = container.edges()[a.lowest_edge].midpoint();
+    let nearest = 0.5 * lattice.spacing_m;
+    for i in 0..lattice.len() {
+        let k = non_negative(boundary_m[i]);
+        let excess = height_m[i] - k;
+        held_m[i] = 0.0;
+        if excess > 0.0 {
+            let r = libm::hypot(lattice.x[i] - rim[0], lattice.z[i] - rim[1]).max(nearest);
+            let decay = libm::exp(-dt_s * avalanche_speed_m_s / r);
+            let held = (excess + DRAIN_END_DEPTH_M) * decay - DRAIN_END_DEPTH_M;
+            if held > 0.0 {
+                boundary_m[i] = k + held;
+                held_m[i] = held;
+            }
+        }
+    }
+}
+
 /// The spill (3.11, 3.12): `O_ij = f − K_ij` where `f > K_ij` leaves the heightfield and is
 /// added to the point's carry (m³) for the free-fall stage. Returns `A Σ O_ij`, m³.
 pub fn spill(
@@ -237,6 +294,52 @@ mod tests {
         assert!((out - 0.02 * l.cell_area_m2).abs() < 1e-18);
         assert_eq!(carry[2], out);
         assert_eq!(h[1], 0.05);
+    }
+
+    /// `de/dt = −(u/r)(e + ε)` solved exactly: after `t` the excess is
+    /// `(e₀ + ε) exp(−t u / r) − ε`, whatever the steps; it is gone at `(r/u) ln(1 + e₀/ε)`.
+    #[test]
+    fn drain_follows_its_exact_solution_at_any_step_and_ends() {
+        let pan = Container::round_pan();
+        let l = Lattice::new(&pan, crate::lattice::LatticeSpec::Ring { rings: 10 }).unwrap();
+        let a = boundary_a(&pan, tilted(60.0), 35f64.to_radians());
+        let rim = pan.edges()[a.lowest_edge].midpoint();
+        let (u, e0, k) = (0.15, 0.01, 0.02);
+        let i = 0; // the floor's centre
+        let r = libm::hypot(l.x[i] - rim[0], l.z[i] - rim[1]);
+        // Drains a point from e0 over K = k for `t` seconds in `steps` steps, as the step does
+        // (the drain raises K, 3.11 spills down to it, the next step starts from there).
+        let run = |t: f64, steps: u32| {
+            let mut h = vec![0.0; l.len()];
+            h[i] = k + e0;
+            let mut held = vec![0.0; l.len()];
+            for _ in 0..steps {
+                let mut b = vec![k; l.len()];
+                drain_towards_rim(&pan, &l, &a, &h, u, t / steps as f64, &mut b, &mut held);
+                h[i] = h[i].min(b[i]);
+            }
+            (h[i] - k, held[i])
+        };
+        let eps = DRAIN_END_DEPTH_M;
+        let exact = |t: f64| ((e0 + eps) * libm::exp(-t * u / r) - eps).max(0.0);
+        for t in [0.1, 0.5, 1.0] {
+            for steps in [6, 12, 24, 240] {
+                let (e, held) = run(t, steps);
+                assert!(
+                    (e - exact(t)).abs() < 1e-12,
+                    "{t} s in {steps} steps: {e} vs {}",
+                    exact(t)
+                );
+                assert!((e - held).abs() < 1e-15, "{e} left, {held} held");
+            }
+        }
+        let end = r / u * libm::log(1.0 + e0 / eps);
+        assert!(run(end * 0.99, 120).0 > 0.0);
+        assert_eq!(
+            run(end * 1.01, 120),
+            (0.0, 0.0),
+            "the drain should end at {end} s"
+        );
     }
 
     #[test]

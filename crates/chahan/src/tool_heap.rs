@@ -406,6 +406,7 @@ impl Tool {
                 TOOL_STREAM | step_index.wrapping_mul(4),
                 dt_s,
                 sim.flow_depth_m,
+                false,
             );
             self.fall.advance(
                 dt_s,

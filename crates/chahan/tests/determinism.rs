@@ -7,8 +7,12 @@
 //! - one recording (rest 0.5 s, tilt 0 → 70° at 10°/s, hold 2 s: it spills from about 60°)
 //!   stepped at 60, 120 and 240 Hz leaves the same volume in the pan within 5 %, and on
 //!   331 (ring:10) and 2107 (ring:26) points within 10 %;
-//! - a harder motion (a pan held at 50° and shaken) should too; it does not yet, across step
-//!   rates or resolutions (both ignored, with the measured figures and the cause found).
+//! - so does a harder motion (a pan held at 50° and shaken), across step rates and
+//!   resolutions. It did not while what stood above the spill boundary left within the step
+//!   (3.11): the push, judged per step, ran against a boundary placed by the low-passed force
+//!   (0.809 / 0.734 / 0.732 kept at 60 / 120 / 240 Hz, 0.734 on 331 points against 0.850 on
+//!   2107). Now rice above it drains to the rim at the avalanche's speed
+//!   (`spill_boundary::drain_towards_rim`): 0.875 / 0.861 / 0.854, and 0.861 against 0.939.
 
 mod common;
 
@@ -227,7 +231,7 @@ fn retained_volume_does_not_depend_on_the_lattice_resolution() {
 }
 
 /// Tilt to 50° (0.5 s … 3 s, nothing spills at rest), then shake along world x, 1.5 cm at
-/// 3 Hz (peak 0.54 g), for 3.5 s (0.5 s ramps), hold: the shake throws a quarter of the rice
+/// 3 Hz (peak 0.54 g), for 3.5 s (0.5 s ramps), hold: the shake throws a seventh of the rice
 /// out, and the floor always presses the rice (the pan's acceleration along the floor's
 /// normal, 5.3 · sin 50° = 4.1 m/s², stays under g · cos 50° = 6.3 m/s²: nothing takes off).
 ///
@@ -248,24 +252,9 @@ fn tilted_shake_recording() -> Recording {
 }
 
 /// §3 "Units" under a harder motion: shaking a pan held at 50°. At 60, 120 and 240 Hz (331
-/// points) the retained fraction agrees within 5 %.
+/// points) the retained fraction agrees within 5 % (measured 0.875 / 0.861 / 0.854, spread
+/// 1.025; it was 1.105 while the spill above `K` left within the step).
 #[test]
-#[ignore = "model defect: shaking a pan held at 50° (1.5 cm, 3 Hz) keeps 0.809 / 0.734 / 0.732 \
-            of the serving at 60 / 120 / 240 Hz (spread 1.105 > 1.05). The first shake decides \
-            it: by 3.5 s 2.6 / 6.2 / 10.7 % has spilled, and the group is pushed in 9.6 / 11.5 / \
-            13.2 % of the steps. With flow_filter_s = 0 the three agree within 1 % (0.476 / \
-            0.471 / 0.471), while a first-order-hold filter or 4x the flow's passes change \
-            nothing: the dependence is in the push (instantaneous force) against a boundary A \
-            that lags it (filtered force); stop_at_wall undoes the push in 67-71 % of the steps, \
-            judged per step. The filter cannot simply go: 3.11 spills all rice above K at once, \
-            so without it a serving tipped to 70° empties in a flash \
-            (a_serving_tipped_past_capacity_pours_out_over_more_than_a_second fails); the fix is \
-            a spill above K that flows to the rim at the avalanche's speed. Tried and reverted \
-            (commit 05e44c9): holding the excess over K and draining it as exp(-dt u / r), r the \
-            distance to the pouring rim, gave 0.878 / 0.864 / 0.865 (1.016) and 0.864 vs 0.943 \
-            across resolutions, but its trickle either kept 8 000 crumb particles in the air of \
-            a resting pan (331 points) or, emitting whole particles only, drew almost none during \
-            a pour. Slow tilts agree (retained_volume_does_not_depend_on_the_step_rate)"]
 fn shaking_while_tilted_spills_the_same_at_any_step_rate() {
     let rec = tilted_shake_recording();
     let kept: Vec<f64> = [60.0, 120.0, 240.0]
@@ -284,12 +273,11 @@ fn shaking_while_tilted_spills_the_same_at_any_step_rate() {
     assert!(hi / lo <= 1.05, "rate spread {:.4}", hi / lo);
 }
 
-/// The same on 331 (ring:10) and 2107 (ring:26) points at 120 Hz: within 10 %.
+/// The same on 331 (ring:10) and 2107 (ring:26) points at 120 Hz: within 10 % (measured
+/// 0.861 against 0.939, ratio 1.091; it was 1.159). What is left of the dependence comes from
+/// the low-pass on the force that places `K` (`Params::flow_filter_s`): with 0.05 s instead of
+/// 0.15 s the two agree within 1.3 % (0.665 against 0.673, more of the serving thrown out).
 #[test]
-#[ignore = "model defect: under shaking the result depends on the resolution: a pan held at 50° \
-            and shaken (1.5 cm, 3 Hz) keeps 0.734 of the serving on 331 points but 0.850 on \
-            2107 points at 120 Hz (ratio 1.159 > 1.10; 817 points: 0.786). Same cause as the step \
-            rate's: with flow_filter_s = 0 they agree (0.471 / 0.474 / 0.475)"]
 fn shaking_while_tilted_spills_the_same_at_any_resolution() {
     let rec = tilted_shake_recording();
     let coarse = retained(LatticeSpec::Ring { rings: 10 }, 120.0, &rec).0;

@@ -44,15 +44,16 @@ fn spread(volume_m3: f64) -> (f64, f64, f64) {
 
 /// The brief's figure: tilt-to-spill with 1.2 L of rice spills over at least 4 cm of rim (the
 /// single edge of the old emission is 1.6 cm long); every crossing lies on the rim (to
-/// rounding); a larger serving (1.6 L), whose pile meets more of the low wall, spills over a
-/// longer stretch.
+/// rounding); a much larger serving (2.0 L), whose pile meets more of the low wall, spills over
+/// a longer stretch. (The spread counts whole rim edges of 1.6 cm: 1.2 and 1.6 L both cover
+/// seven, 2.0 L nine.)
 #[test]
 fn a_spill_leaves_over_the_stretch_of_rim_where_the_pile_meets_it() {
     let (big, crossed, off) = spread(0.0012);
-    let (large, crossed_large, _) = spread(0.0016);
+    let (large, crossed_large, _) = spread(0.0020);
     let edge = chahan::Container::round_pan().edges()[0].length_m();
     println!(
-        "rim spread: {big:.4} m for 1.2 L ({crossed:.2e} m³ crossed), {large:.4} m for 1.6 L \
+        "rim spread: {big:.4} m for 1.2 L ({crossed:.2e} m³ crossed), {large:.4} m for 2.0 L \
          ({crossed_large:.2e} m³); one rim edge is {edge:.4} m; crossings off the rim by ≤ {off:.1e} m"
     );
     assert!(
@@ -65,5 +66,5 @@ fn a_spill_leaves_over_the_stretch_of_rim_where_the_pile_meets_it() {
         "spread {big} m is about one edge ({edge} m)"
     );
     assert!(off <= 1e-9, "a crossing {off} m off the rim");
-    assert!(large > big, "1.6 L spread {large} m, 1.2 L {big} m");
+    assert!(large > big, "2.0 L spread {large} m, 1.2 L {big} m");
 }

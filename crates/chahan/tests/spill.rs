@@ -338,3 +338,63 @@ fn spilled_rice_all_lands_once_the_spill_stops() {
         100.0 * v.air_m3 / v.initial_m3
     );
 }
+
+/// The spill drains to the rim at the avalanche's speed (`spill_boundary::drain_towards_rim`,
+/// our extension of 3.11) and the rim collects it into whole particles (`FreeFall::emit`):
+/// replaying tilt-to-spill (tilted to 60° over 12 s, held 4 s) on 331 and 2107 points, the
+/// pour is drawn (particles in the air while it spills), and the pan held still after it
+/// has almost none: at most 5 particles at any step of the last second, where the
+/// exponential drain's endless trickle kept 9 000 (331 points) and 40 000 (2107 points)
+/// crumbs in the air. By then no point still holds rice above `K` and none waits at the
+/// rim, so nothing more will spill.
+#[test]
+fn a_pour_is_drawn_and_a_pan_held_still_after_it_has_almost_nothing_in_the_air() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../recordings/tilt-to-spill.jsonl"
+    );
+    let rec = chahan::recording::parse(&std::fs::read_to_string(path).unwrap()).unwrap();
+    for rings in [10, 26] {
+        let mut s = Simulation::new(SimConfig {
+            volume_m3: 0.0012,
+            lattice: chahan::LatticeSpec::Ring { rings },
+            ..Default::default()
+        })
+        .unwrap();
+        let end = rec.duration_s();
+        let (mut pouring, mut at_rest, mut spilled) = (0usize, 0usize, 0.0);
+        chahan::replay::replay(&mut s, &rec, HZ, |s, _| {
+            let n = s.free_fall().particles.len();
+            spilled += s.stats().spilled_m3;
+            if s.stats().spilled_m3 > 0.0 {
+                pouring = pouring.max(n);
+            }
+            if s.time_s() > end - 1.0 {
+                at_rest = at_rest.max(n);
+            }
+        })
+        .unwrap();
+        let v = s.volumes();
+        let held = s.pan().spill_held_m.iter().filter(|&&h| h > 0.0).count();
+        println!(
+            "{} points: spilled {:.3} of the serving; at most {pouring} particles in the air \
+             while it spilled, {at_rest} in the last second; {held} points still draining, \
+             {:.1e} m³ waiting at the rim",
+            s.pan().lattice.len(),
+            spilled / v.initial_m3,
+            s.pan().carry_m3()
+        );
+        assert!(spilled > 0.1 * v.initial_m3, "the recording should spill");
+        assert!(
+            pouring >= 10,
+            "only {pouring} particles drawn during the pour"
+        );
+        assert!(
+            at_rest <= 5,
+            "{at_rest} particles in the air over a pan at rest"
+        );
+        assert_eq!(held, 0, "rice still draining after the 4 s hold");
+        assert_eq!(s.pan().carry_m3(), 0.0, "rice still waiting at the rim");
+        assert!(v.closure_rel_error() <= 1e-9);
+    }
+}

@@ -644,6 +644,7 @@ impl StageBench {
                     self.step_index.wrapping_mul(4) + 3,
                     self.dt_s,
                     p.flow_depth_m,
+                    true,
                 );
                 let landed = self.free_fall.advance(
                     self.dt_s,
