@@ -31,6 +31,17 @@ pub const CRUMB_FRACTION: f64 = 0.05;
 /// room below `K` (drawn, it would be invisible; kept, it could cycle for ever, issue 8).
 pub const ROUNDING_CRUMB_FRACTION: f64 = 1e-6;
 
+/// `FreeFall::rim_target` of a point not yet looked up.
+const NO_TARGET: u32 = u32::MAX;
+
+/// The rim points the pan's spill is collected at are looked up again once boundary A's slope
+/// `tan(θ − β)` (3.6) has moved by more than this since they were found (or its lowest edge
+/// changed): 1/64 is about 0.9° of tilt. Finding them costs a pass over the rim's edges for
+/// every draining point, a fifth of a pouring step at 2107 points when done every step; a
+/// rim point found a degree ago is at most a spacing or two from today's, and the particle
+/// it emits crosses the rim where the exact boundary A says (`crossing` from that point).
+pub const RIM_TARGET_SLOPE_STEP: f64 = 1.0 / 64.0;
+
 /// Shortest rim run, s: a particle spilled at the rim itself still runs for one millisecond,
 /// which keeps the run's progress (distance ÷ duration) finite.
 pub const MIN_RIM_RUN_S: f64 = 1e-3;
@@ -96,6 +107,12 @@ pub struct FreeFall {
     /// spills moved to the rim (from, to, m³).
     draining: Vec<bool>,
     moves: Vec<(usize, usize, f64)>,
+    /// Each point's rim point (the lattice point nearest to where its spill crosses the rim),
+    /// [`NO_TARGET`] until asked for; kept while boundary A's lowest edge stays and its slope
+    /// moves by at most [`RIM_TARGET_SLOPE_STEP`] (`crossing` runs over the rim's edges, for
+    /// every draining point), with the slope, `tan θ` and the flow depth they were found for.
+    rim_target: Vec<u32>,
+    rim_target_for: Option<(usize, f64, u64, u64)>,
     /// x, y, z (world, m) and diameter (m) per particle.
     pub render: Vec<f32>,
     /// Where the particles emitted in the last step leave over the rim: (x, z) on the rim, pan
@@ -245,11 +262,34 @@ impl FreeFall {
             // into whole particles, where each point alone would take seconds to fill one.
             // Gathered first, then added, so that the result does not depend on the order.
             self.moves.clear();
+            let fresh = match self.rim_target_for {
+                Some((edge, slope, t, d)) => {
+                    edge == a.lowest_edge
+                        && (slope == a.slope || (slope - a.slope).abs() <= RIM_TARGET_SLOPE_STEP)
+                        && t == tan_theta.to_bits()
+                        && d == flow_depth_m.to_bits()
+                        && self.rim_target.len() == n
+                }
+                None => false,
+            };
+            if !fresh {
+                self.rim_target.clear();
+                self.rim_target.resize(n, NO_TARGET);
+                self.rim_target_for = Some((
+                    a.lowest_edge,
+                    a.slope,
+                    tan_theta.to_bits(),
+                    flow_depth_m.to_bits(),
+                ));
+            }
             for i in 0..n {
                 let grown = pan.spill_carry_m3[i] - self.last_carry_m3[i];
                 if grown > 0.0 {
-                    let (_, rim) = crossing(pan, a, tan_theta, flow_depth_m, i);
-                    let j = pan.lattice.nearest(rim[0], rim[1]);
+                    if self.rim_target[i] == NO_TARGET {
+                        let (_, rim) = crossing(pan, a, tan_theta, flow_depth_m, i);
+                        self.rim_target[i] = pan.lattice.nearest(rim[0], rim[1]) as u32;
+                    }
+                    let j = self.rim_target[i] as usize;
                     if j != i {
                         self.moves.push((i, j, grown));
                     }
