@@ -37,9 +37,10 @@ const NO_TARGET: u32 = u32::MAX;
 /// The rim points the pan's spill is collected at are looked up again once boundary A's slope
 /// `tan(θ − β)` (3.6) has moved by more than this since they were found (or its lowest edge
 /// changed): 1/64 is about 0.9° of tilt. Finding them costs a pass over the rim's edges for
-/// every draining point, a fifth of a pouring step at 2107 points when done every step; a
-/// rim point found a degree ago is at most a spacing or two from today's, and the particle
-/// it emits crosses the rim where the exact boundary A says (`crossing` from that point).
+/// every draining point, a fifth of a whole tilt-to-spill replay at 2107 points when done
+/// every step. The collection point then lags the tilt by at most about a degree (the rim
+/// spread of `tests/rim_spread.rs` is unchanged, 9.7 cm), and the particle it emits crosses
+/// the rim where the exact boundary A says (`crossing` from that point).
 pub const RIM_TARGET_SLOPE_STEP: f64 = 1.0 / 64.0;
 
 /// Shortest rim run, s: a particle spilled at the rim itself still runs for one millisecond,
