@@ -262,6 +262,10 @@ impl FreeFall {
             // the rim, draining with it: the rim collects a spill that drains from many points
             // into whole particles, where each point alone would take seconds to fill one.
             // Gathered first, then added, so that the result does not depend on the order.
+            // Rounding-size spills (the volume correction's last bits at a point resting on
+            // `K`) stay where they are and go back there, as before: moved, they would go
+            // back elsewhere, and the heights of a resting pan would never repeat, so it
+            // would never fall asleep.
             self.moves.clear();
             let fresh = match self.rim_target_for {
                 Some((edge, slope, t, d)) => {
@@ -285,7 +289,7 @@ impl FreeFall {
             }
             for i in 0..n {
                 let grown = pan.spill_carry_m3[i] - self.last_carry_m3[i];
-                if grown > 0.0 {
+                if grown >= ROUNDING_CRUMB_FRACTION * unit {
                     if self.rim_target[i] == NO_TARGET {
                         let (_, rim) = crossing(pan, a, tan_theta, flow_depth_m, i);
                         self.rim_target[i] = pan.lattice.nearest(rim[0], rim[1]) as u32;

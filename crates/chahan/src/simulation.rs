@@ -895,6 +895,11 @@ impl Simulation {
     pub fn stats(&self) -> &StepStats {
         &self.stats
     }
+    /// Whether the pan is asleep: its last step changed nothing in it (heights, carry,
+    /// particles, sliding), so steps under the same forces are skipped.
+    pub fn is_asleep(&self) -> bool {
+        self.asleep.is_some()
+    }
     pub fn time_s(&self) -> f64 {
         self.time_s
     }

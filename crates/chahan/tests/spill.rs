@@ -345,8 +345,8 @@ fn spilled_rice_all_lands_once_the_spill_stops() {
 /// pour is drawn (particles in the air while it spills), and the pan held still after it
 /// has almost none: at most 5 particles at any step of the last second, where the
 /// exponential drain's endless trickle kept 9 000 (331 points) and 40 000 (2107 points)
-/// crumbs in the air. By then no point still holds rice above `K` and none waits at the
-/// rim, so nothing more will spill.
+/// crumbs in the air. By then no point still holds rice above `K`, none waits at the rim,
+/// and the pan has fallen asleep (its steps change nothing).
 #[test]
 fn a_pour_is_drawn_and_a_pan_held_still_after_it_has_almost_nothing_in_the_air() {
     let path = concat!(
@@ -395,6 +395,10 @@ fn a_pour_is_drawn_and_a_pan_held_still_after_it_has_almost_nothing_in_the_air()
         );
         assert_eq!(held, 0, "rice still draining after the 4 s hold");
         assert_eq!(s.pan().carry_m3(), 0.0, "rice still waiting at the rim");
+        assert!(
+            s.is_asleep(),
+            "the pan held still after the pour never fell asleep"
+        );
         assert!(v.closure_rel_error() <= 1e-9);
     }
 }
