@@ -518,6 +518,18 @@ impl Simulation {
                 p.repose_angle_rad,
                 &mut self.pan.spill_boundary_m,
             );
+            if self.config.model == Model::Thesis {
+                spill_boundary::drain_towards_rim(
+                    &self.pan.container,
+                    &self.pan.lattice,
+                    &a,
+                    &self.pan.height_m,
+                    p.avalanche_speed_m_s,
+                    dt_s,
+                    &mut self.pan.spill_boundary_m,
+                    &mut self.pan.spill_held_m,
+                );
+            }
         }
         self.tool_enter(dt_s);
         // The repose collapse is our extension: neither the printed model nor reference [14]'s.
@@ -747,6 +759,7 @@ impl Simulation {
             self.step_index.wrapping_mul(4) + 3,
             dt_s,
             p.flow_depth_m,
+            self.config.model == Model::Thesis,
         );
         let landed = self.free_fall.advance(
             dt_s,
@@ -904,6 +917,11 @@ impl Simulation {
     }
     pub fn stats(&self) -> &StepStats {
         &self.stats
+    }
+    /// Whether the pan is asleep: its last step changed nothing in it (heights, carry,
+    /// particles, sliding), so steps under the same forces are skipped.
+    pub fn is_asleep(&self) -> bool {
+        self.asleep.is_some()
     }
     pub fn time_s(&self) -> f64 {
         self.time_s
