@@ -105,7 +105,14 @@ pub struct Params {
     pub kinematics_filter_s: f64,
     /// Time constant of the low-pass on the force that places spill boundary A and tilts the
     /// effective horizontal of the repose collapse, s: rice needs time to flow, so a brief
-    /// shake neither empties the pan nor carries a heap across it in one step.
+    /// shake neither empties the pan nor carries a heap across it in one step. 0.1 s since the
+    /// spill drains to the rim at the avalanche's speed (`spill_boundary::drain_towards_rim`,
+    /// issue 8), which now carries the spill's time course. The filter, judged against a push
+    /// that uses the instantaneous force, makes shaking depend on the lattice: a pan at 50°
+    /// shaken 1.5 cm at 3 Hz keeps 0.848 of its serving on 331 points and 0.930 on 2107 with
+    /// 0.15 s (ratio 1.096), 0.824 and 0.882 with 0.1 s (1.070), 0.663 and 0.676 with 0.05 s
+    /// (1.020). Shorter is not better: at 0.05 s boundary A follows a chef's toss closely
+    /// enough to pour 7 % of the serving over the rim (kept 0.927, against 1.000 at 0.1 s).
     pub flow_filter_s: f64,
     /// Speed at which spilled rice runs along the spill boundary to the rim, m/s: the surface
     /// flow's speed, as `avalanche_speed_m_s` (issue 8; it was 0.4).
@@ -139,7 +146,7 @@ impl Default for Params {
             flow_pass_rate_hz: 480.0,
             flow_max_passes: 16,
             kinematics_filter_s: 0.02,
-            flow_filter_s: 0.15,
+            flow_filter_s: 0.1,
             rim_run_speed_m_s: 0.15,
             particle_capacity: 20_000,
             max_clump: 3,

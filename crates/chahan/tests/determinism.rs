@@ -252,8 +252,9 @@ fn tilted_shake_recording() -> Recording {
 }
 
 /// §3 "Units" under a harder motion: shaking a pan held at 50°. At 60, 120 and 240 Hz (331
-/// points) the retained fraction agrees within 5 % (measured 0.875 / 0.861 / 0.854, spread
-/// 1.025; it was 1.105 while the spill above `K` left within the step).
+/// points) the retained fraction agrees within 5 % (measured 0.822 / 0.824 / 0.818, spread
+/// 1.008; it was 1.105 while the spill above `K` left within the step, and 1.031 with the
+/// drain but `flow_filter_s` = 0.15 s).
 #[test]
 fn shaking_while_tilted_spills_the_same_at_any_step_rate() {
     let rec = tilted_shake_recording();
@@ -274,9 +275,9 @@ fn shaking_while_tilted_spills_the_same_at_any_step_rate() {
 }
 
 /// The same on 331 (ring:10) and 2107 (ring:26) points at 120 Hz: within 10 % (measured
-/// 0.861 against 0.939, ratio 1.091; it was 1.159). What is left of the dependence comes from
-/// the low-pass on the force that places `K` (`Params::flow_filter_s`): with 0.05 s instead of
-/// 0.15 s the two agree within 1.3 % (0.665 against 0.673, more of the serving thrown out).
+/// 0.824 against 0.882, ratio 1.070; it was 1.159). What is left comes from the low-pass on
+/// the force that places `K` (`Params::flow_filter_s`): 0.848 against 0.930 (1.096) with
+/// 0.15 s, 1.020 with 0.05 s, which pours a chef's toss over the rim.
 #[test]
 fn shaking_while_tilted_spills_the_same_at_any_resolution() {
     let rec = tilted_shake_recording();
