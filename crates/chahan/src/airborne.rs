@@ -816,8 +816,8 @@ mod tests {
 
     /// The jitter fills the column's cross-section, a spacing square, whatever way its axis
     /// leans: on a column leaning 40° (twelve grains, twice over) some grain lies more than
-    /// 0.22 spacings off the axis (the square reaches 0.35), and none further than the
-    /// square's corner.
+    /// 0.22 spacings off the axis (the square reaches 0.35), none further than the square's
+    /// corner, and no two grains are jittered alike.
     #[test]
     fn jitter_spans_the_column_cross_section_on_a_leaning_axis() {
         let pan = pan(0.0);
@@ -835,6 +835,7 @@ mod tests {
         }
         air.draw(&pan, &pose, 11);
         let mut widest = 0.0f64;
+        let mut offsets: Vec<[f64; 3]> = Vec::new();
         for (k, grain) in air.render.chunks(4).enumerate() {
             let (base, g) = (bases[k / 12], k % 12);
             let p = Vec3::new(grain[0] as f64, grain[1] as f64, grain[2] as f64);
@@ -842,6 +843,14 @@ mod tests {
             assert!(off.dot(axis).abs() < 1e-6, "{off:?}");
             assert!(off.length() <= 0.5 * spacing * core::f64::consts::FRAC_1_SQRT_2 + 1e-6);
             widest = widest.max(off.length());
+            offsets.push(off.to_array());
+        }
+        // Each grain its own jitter, within a column and between the two.
+        for i in 0..offsets.len() {
+            for j in 0..i {
+                let gap = Vec3::from_array(offsets[i]) - Vec3::from_array(offsets[j]);
+                assert!(gap.length() > 1e-6, "grains {i} and {j} jittered alike");
+            }
         }
         assert!(
             widest > 0.22 * spacing,
