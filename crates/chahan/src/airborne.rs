@@ -858,4 +858,37 @@ mod tests {
             widest / spacing
         );
     }
+
+    /// The same on a rectangular tray, whose walls face exactly along ±z: grains of columns
+    /// 0.7 spacings from the ±z walls are kept half a grain inside them (moved along z only).
+    #[test]
+    fn grains_near_a_trays_straight_walls_are_kept_inside_them() {
+        let c = Container::square_tray();
+        let l = Lattice::new(&c, LatticeSpec::Square { spacing_m: 0.01 }).unwrap();
+        let tray = Heap::new(c, l);
+        let d = tray.lattice.spacing_m * GRAIN_DIAMETER_FRACTION;
+        let pose = rising(0.0, 0.0);
+        let near = 0.15 - 0.7 * tray.lattice.spacing_m;
+        let mut air = Airborne::default();
+        for (x, z) in [(0.0, near), (0.05, near), (-0.04, -near), (0.08, -near)] {
+            let mut col = column(
+                &pose,
+                Vec3::new(x, 0.002, z),
+                Vec3::ZERO,
+                0.0,
+                3.0 * d,
+                &tray,
+            );
+            col.base_m = pose.to_world(Vec3::new(x, 0.002, z));
+            air.columns.push(col);
+        }
+        air.draw(&tray, &pose, 5);
+        let mut at_margin = 0;
+        for g in air.render.chunks(4) {
+            let inside = tray.container.inside_distance(g[0] as f64, g[2] as f64);
+            assert!(inside >= 0.5 * d - 1e-6, "{g:?}: {inside} inside");
+            at_margin += usize::from((inside - 0.5 * d).abs() < 1e-6);
+        }
+        assert!(at_margin > 0);
+    }
 }
