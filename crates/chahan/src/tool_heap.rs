@@ -811,6 +811,11 @@ mod tests {
             blade.pan_ceiling().is_none(),
             "not in the pan before its first step"
         );
+        // Once it stands over pan points, its footprint is the collapse's ceiling there.
+        let mut blade = blade;
+        blade.pan_ceiling_m = vec![0.01, f64::INFINITY, 0.02];
+        let ceiling = blade.pan_ceiling().expect("in the pan");
+        assert_eq!(ceiling.height_m, &[0.01, f64::INFINITY, 0.02]);
     }
 
     fn particle(at: Vec3, v: Vec3, phase: Phase) -> crate::free_fall::Particle {
@@ -876,6 +881,24 @@ mod tests {
             Vec3::new(-2.4, -1.0, 0.0),
             Phase::Flight,
         ));
+        // Starts beyond the edge, crosses the face at x ≈ 0.0435, over the blade: caught; the
+        // same along z (crossing at z ≈ 0.0485, inside the 0.05 edge).
+        pool.particles.push(particle(
+            Vec3::new(0.055, y + 0.005, 0.0),
+            Vec3::new(-2.4, -1.0, 0.0),
+            Phase::Flight,
+        ));
+        pool.particles.push(particle(
+            Vec3::new(0.0, y + 0.005, 0.06),
+            Vec3::new(0.0, -1.0, -2.4),
+            Phase::Flight,
+        ));
+        // At rest 0.2 mm above the face: gravity alone (½ g dt² = 0.34 mm) brings it down.
+        pool.particles.push(particle(
+            Vec3::new(-0.01, y + 0.0002, 0.01),
+            Vec3::ZERO,
+            Phase::Flight,
+        ));
         // Rising through the face from below; still running along the spill boundary.
         pool.particles.push(particle(
             Vec3::new(0.0, y - 0.005, 0.0),
@@ -896,12 +919,10 @@ mod tests {
         let caught = t.catch(&mut pool, dt, g);
         let v = 1e-7;
         assert_eq!(expected.len(), 90);
-        assert!(
-            (caught - v * expected.len() as f64).abs() < 1e-18,
-            "{caught}"
-        );
+        let expected_n = expected.len() + 3;
+        assert!((caught - v * expected_n as f64).abs() < 1e-18, "{caught}");
         assert!((t.heap.volume_m3() - caught).abs() < 1e-18);
-        assert_eq!(pool.particles.len(), grid + 3 - expected.len());
+        assert_eq!(pool.particles.len(), grid + 6 - expected_n);
         for p in &pool.particles[..pool.particles.len() - 3] {
             let (x, z) = (p.position_m.x, p.position_m.z);
             assert!(
@@ -912,8 +933,16 @@ mod tests {
         // Each where it crossed: straight down, so over its own (x, z).
         let l = &t.heap.lattice;
         let mut want = vec![0.0; l.len()];
-        for [x, z] in &expected {
-            want[l.nearest(*x, *z)] += v / l.cell_area_m2;
+        // The oblique ones where they met the face (the crossing's fraction of the step).
+        let drop = 1.0 / 120.0 + 0.5 * g * dt * dt;
+        let oblique = 0.02 * 0.005 / drop;
+        let all = expected.iter().copied().chain([
+            [0.055 - oblique, 0.0],
+            [0.0, 0.06 - oblique],
+            [-0.01, 0.01],
+        ]);
+        for [x, z] in all {
+            want[l.nearest(x, z)] += v / l.cell_area_m2;
         }
         for i in 0..l.len() {
             assert!((t.heap.height_m[i] - want[i]).abs() < 1e-12, "point {i}");
@@ -950,22 +979,32 @@ mod tests {
         let mut pool = FreeFall::default();
         let down = Vec3::new(0.0, -1.0, 0.0);
         let r = p.bowl_radius_m;
-        for x in [0.0, 0.9 * r, 1.1 * r] {
-            pool.particles.push(particle(
-                Vec3::new(x, rim + 0.005, 0.0),
-                down,
-                Phase::Flight,
-            ));
+        for (x, z) in [
+            (0.0, 0.0),
+            (0.9 * r, 0.0),
+            (1.1 * r, 0.0),
+            (0.0, 0.9 * r),
+            (0.0, 1.1 * r),
+        ] {
+            pool.particles
+                .push(particle(Vec3::new(x, rim + 0.005, z), down, Phase::Flight));
         }
+        // Oblique: from above the rim's plane beyond the rim (z = 1.2 r), in over it.
+        pool.particles.push(particle(
+            Vec3::new(0.0, rim + 0.005, 1.2 * r),
+            Vec3::new(0.0, -1.0, -2.4),
+            Phase::Flight,
+        ));
         // Falling within the bowl but not to its rim's plane this step.
         pool.particles.push(particle(
             Vec3::new(0.0, rim + 0.05, 0.0),
             down,
             Phase::Flight,
         ));
-        assert!((t.catch(&mut pool, 1.0 / 120.0, 9.81) - 2e-7).abs() < 1e-20);
-        assert_eq!(pool.particles.len(), 2);
+        assert!((t.catch(&mut pool, 1.0 / 120.0, 9.81) - 4e-7).abs() < 1e-20);
+        assert_eq!(pool.particles.len(), 3);
         assert_eq!(pool.particles[0].position_m.x, 1.1 * r);
-        assert!((t.heap.volume_m3() - 2e-7).abs() < 1e-20);
+        assert_eq!(pool.particles[1].position_m.z, 1.1 * r);
+        assert!((t.heap.volume_m3() - 4e-7).abs() < 1e-20);
     }
 }
