@@ -193,9 +193,9 @@ fn nothing_spills_before_the_rice_reaches_the_spill_boundary() {
 /// holds the serving.
 #[test]
 #[ignore = "model defect (regression in 920647b, the spill boundary as a lip in the collapse): \
-            the first spill is at 60.5° where the capacity is 1.078 of the serving, at the side \
-            walls (x 0.032, z ±0.151, f = K = 3.7 mm), its first particle starts mid-pan \
-            (local x 0.034 m); the 55°→60° stage spills 6.0e-7 m³ with capacity 1.116"]
+            the first spill is at 60.7° where the capacity is 1.070 of the serving, from a point \
+            near the side walls (x 0.048 m), not the lowest rim; since the rim collects the \
+            spill (issue 8) its first particle leaves at the rim (local x 0.148 m)"]
 fn slow_tilt_spills_first_over_the_lowest_rim_and_not_early() {
     let mut s = Simulation::new(SimConfig::default()).unwrap();
     let o = slow_tilt_onset(&mut s);
