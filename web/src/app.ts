@@ -646,9 +646,9 @@ export class App {
   stopReplay(): void {
     if (!this.player) return;
     this.player = null;
-    // Continue from where the replay left the pan; the control's targets take over smoothly.
-    const p = this.driver.current();
-    this.driver.snapTo(p);
+    // The pan stays where the replay left it, until a device moves it (see holdHere).
+    this.driver.snapTo(this.driver.current());
+    this.driver.holdHere(this.control);
   }
 
   private setupContextLoss(): void {

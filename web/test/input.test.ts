@@ -93,6 +93,25 @@ describe('PanDriver', () => {
     expect(vecLen(vecSub(next.p, reached.p))).toBeLessThan(0.03);
     expect(quatAngle(next.q, reached.q)).toBeLessThan(0.05);
   });
+  it('a replay that ends tilted is held where it ended, until a device moves the pan', () => {
+    const c = new PanControl();
+    const d = new PanDriver();
+    // tilt-to-spill's last pose: 60° towards the plate, at the rest position (no pour swing).
+    const end: Pose = { p: [...PAN_REST_POSITION], q: quatFromTilt(0, -Math.PI / 3) };
+    d.snapTo(end);
+    d.holdHere(c);
+    for (let k = 0; k < 240; k++) {
+      const pose = d.update(c, 1 / 120);
+      expect(vecLen(vecSub(pose.p, end.p))).toBeLessThan(1e-12);
+      expect(quatAngle(pose.q, end.q)).toBeLessThan(1e-9);
+    }
+    // And a device takes over from there, at its own rate.
+    c.addTilt(0, 0.1, 'keyboard');
+    const moved = d.update(c, 1 / 120);
+    expect(quatAngle(moved.q, end.q)).toBeGreaterThan(0);
+    expect(quatAngle(moved.q, end.q)).toBeLessThanOrEqual(d.tuning.maxTiltRate / 120 + 1e-12);
+    expect(c.lastDevice).toBe('keyboard');
+  });
   it('a tracked sample is reached over the steps of its frame, not in one jerk', () => {
     const c = new PanControl();
     const d = new PanDriver();

@@ -114,6 +114,16 @@ export class PanControl {
     if (pose) this.lastDevice = device;
   }
 
+  /**
+   * Sets the tilt and offset targets to a pose the pan already has (within the limits), without
+   * changing which device wrote last: the pan is to stay where it is (PanDriver.holdHere).
+   */
+  holdTargets(tiltX: number, tiltZ: number, offset: Vec3): void {
+    const device = this.lastDevice;
+    this.setTilt(tiltX, tiltZ, device);
+    this.setOffset(offset, device);
+  }
+
   /** Back to the pan resting level on the counter. */
   level(): void {
     this.rates.clear();

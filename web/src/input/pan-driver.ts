@@ -4,8 +4,9 @@
  * Why smoothing and rate limits: keys and sticks change targets in jumps, but a real pan full
  * of rice has inertia and a wrist has a top speed. Feeding the model a step change in
  * orientation would be an infinite angular velocity; the granular model would (correctly) fling
- * the rice. So targets pass a first-order lag and a slew-rate limit, which keeps the pose
- * continuous and its rates bounded. Tracked 6-DoF input (XR) is already physical, so it only
+ * the rice. So targets pass a first-order lag with a rate limit and an acceleration limit,
+ * which keeps the pose and its rates continuous and both rates and accelerations bounded (a
+ * velocity that jumps is an unbounded acceleration, and that throws the rice too). Tracked 6-DoF input (XR) is already physical, so it only
  * gets a generous slew limit that matters when tracking re-acquires after a dropout.
  */
 import type { Pose, Vec3 } from '../wasm/chahan';
@@ -29,6 +30,14 @@ export interface DriverTuning {
   maxTiltRate: number;
   /** Max speed for offset targets, m/s. */
   maxSpeed: number;
+  /**
+   * Max angular acceleration toward tilt targets, rad/s², and max acceleration toward offset
+   * targets, m/s². A rate limit alone starts and stops at full rate in one step: the floor's
+   * velocity jumps, and a jump downward drops the floor from under the rice (issue 9's take-off
+   * sees an unbounded acceleration), so pressing "level" at 30° threw half the serving up.
+   */
+  maxTiltAccel: number;
+  maxAccel: number;
   /** Shake frequency, Hz, and amplitude at shake = 1, m. */
   shakeHz: number;
   shakeAmplitude: number;
@@ -71,6 +80,12 @@ export const DEFAULT_TUNING: DriverTuning = {
   tau: 0.07,
   maxTiltRate: 2.5,
   maxSpeed: 1.2,
+  // 20 rad/s² is 2.6 m/s² at the 0.13 m rim; the pour swing, which follows the tilt, adds as
+  // much again. Measured with the model (test/driver-rice.test.ts): tilting to 30° or 45° and
+  // levelling again lifts no rice off the floor (30 rad/s²: 16 % of the serving at 45°).
+  maxTiltAccel: 20,
+  // Half of g: the floor never drops faster than the rice falls.
+  maxAccel: 4.9,
   shakeHz: 4.5,
   shakeAmplitude: 0.022,
   absMaxSpeed: 6,
@@ -98,6 +113,10 @@ export class PanDriver {
   private tiltX = 0;
   private tiltZ = 0;
   private offset: Vec3 = [0, 0, 0];
+  /** Rates of tiltX and tiltZ, rad/s, and of the offset, m/s (the follower's velocities). */
+  private tiltRateX = 0;
+  private tiltRateZ = 0;
+  private offsetRate: Vec3 = [0, 0, 0];
   private shake = 0;
   private phase = 0;
   private pose: Pose = { p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] };
@@ -141,6 +160,19 @@ export class PanDriver {
   }
 
   /**
+   * Makes the pan's present pose the control's targets, so that it stays where it is until a
+   * device moves it (a replay that ends: the pan holds its last pose, as a player holds its
+   * last frame). Handing over to the old targets instead (level, no offset) swung a pan left at
+   * 60° back at full rate while the pour swing's offset ran the other way: a jerk that threw the
+   * whole serving half a metre up.
+   */
+  holdHere(control: PanControl): void {
+    this.tracked = null;
+    this.syncFromPose();
+    control.holdTargets(this.tiltX, this.tiltZ, this.offset);
+  }
+
+  /**
    * For the next `seconds` of simulation, tracked input moves the pan gently (slew limits ramp up
    * from 10 %): when a headset session starts, the hand may be anywhere, and a pan flying there
    * at full speed would throw the rice out before the user has even looked at it.
@@ -181,15 +213,12 @@ export class PanDriver {
         this.syncFromPose();
         this.wasAbsolute = false;
       }
-      const a = 1 - Math.exp(-dt / t.tau);
-      const maxD = t.maxTiltRate * dt;
-      this.tiltX += clampAbs((control.tiltX - this.tiltX) * a, maxD);
-      this.tiltZ += clampAbs((control.tiltZ - this.tiltZ) * a, maxD);
-      const dOff = vecSub(control.offset, this.offset);
-      const step: Vec3 = [dOff[0] * a, dOff[1] * a, dOff[2] * a];
-      const sl = vecLen(step);
-      const maxS = t.maxSpeed * dt;
-      this.offset = vecAdd(this.offset, sl > maxS ? [(step[0] * maxS) / sl, (step[1] * maxS) / sl, (step[2] * maxS) / sl] : step);
+      this.tiltRateX = followRate(control.tiltX - this.tiltX, this.tiltRateX, t.tau, t.maxTiltRate, t.maxTiltAccel, dt);
+      this.tiltRateZ = followRate(control.tiltZ - this.tiltZ, this.tiltRateZ, t.tau, t.maxTiltRate, t.maxTiltAccel, dt);
+      this.tiltX += this.tiltRateX * dt;
+      this.tiltZ += this.tiltRateZ * dt;
+      this.offsetRate = followVelocity(vecSub(control.offset, this.offset), this.offsetRate, t.tau, t.maxSpeed, t.maxAccel, dt);
+      this.offset = vecAdd(this.offset, [this.offsetRate[0] * dt, this.offsetRate[1] * dt, this.offsetRate[2] * dt]);
       // The shake envelope ramps too, so starting/stopping a toss is not a velocity jump.
       this.shake += (control.shake - this.shake) * (1 - Math.exp(-dt / 0.12));
       this.phase = (this.phase + 2 * Math.PI * t.shakeHz * dt) % (2 * Math.PI);
@@ -219,6 +248,9 @@ export class PanDriver {
   }
 
   private syncFromPose(): void {
+    // From rest: what follows starts at a bounded acceleration.
+    this.tiltRateX = this.tiltRateZ = 0;
+    this.offsetRate = [0, 0, 0];
     const { tiltX, tiltZ } = tiltOf(this.pose.q);
     this.tiltX = tiltX;
     this.tiltZ = tiltZ;
@@ -240,6 +272,27 @@ export class PanDriver {
     ];
     return { p, q: quatFromTilt(this.tiltX, this.tiltZ) };
   }
+}
+
+/**
+ * The rate at which a coordinate `remaining` short of its target moves this step: the
+ * first-order lag's (`remaining / tau`), but no faster than `maxRate` nor than it can still
+ * stop from in the distance left (`√(2 a d)`), and changed from `rate` by at most `maxAccel · dt`.
+ */
+function followRate(remaining: number, rate: number, tau: number, maxRate: number, maxAccel: number, dt: number): number {
+  const d = Math.abs(remaining);
+  const wanted = Math.sign(remaining) * Math.min(d / tau, maxRate, Math.sqrt(2 * maxAccel * d));
+  return rate + clampAbs(wanted - rate, maxAccel * dt);
+}
+
+/** `followRate` for a vector: the speed and the change of velocity are limited in length. */
+function followVelocity(remaining: Vec3, velocity: Vec3, tau: number, maxSpeed: number, maxAccel: number, dt: number): Vec3 {
+  const d = vecLen(remaining);
+  const speed = d > 0 ? Math.min(d / tau, maxSpeed, Math.sqrt(2 * maxAccel * d)) / d : 0;
+  const change = vecSub([remaining[0] * speed, remaining[1] * speed, remaining[2] * speed], velocity);
+  const c = vecLen(change);
+  const k = c > maxAccel * dt ? (maxAccel * dt) / c : 1;
+  return vecAdd(velocity, [change[0] * k, change[1] * k, change[2] * k]);
 }
 
 function clampAbs(v: number, m: number): number {
