@@ -9,9 +9,10 @@
  * Event handlers (keys, pointer, phone sensors) only ever set state.
  */
 import * as THREE from 'three';
+import type GUI from 'lil-gui';
 import { Body, type ChahanModule, type ChahanSim, type Pose, Param, type Volumes } from './wasm/chahan';
 import { Container, Model, MODEL_NAMES } from './wasm/abi';
-import { DEFAULT_LATTICE, latticePreset, MODEL_OPTIONS } from './sim/presets';
+import { DEFAULT_LATTICE, LATTICE_PRESETS, latticePreset, MODEL_OPTIONS } from './sim/presets';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
@@ -24,7 +25,7 @@ import { WiimoteInput } from './input/wiimote';
 import type { Recording } from './recording/format';
 import { RecordingPlayer } from './recording/player';
 import { Recorder } from './recording/recorder';
-import { recordedScene } from './recording/scene';
+import { recordedScene, settingsFromScene } from './recording/scene';
 import { buildKitchen, makeEnvironment, makeKitchenTextures, type KitchenTextures } from './scene/kitchen';
 import { SimView } from './scene/sim-view';
 import { ToolView } from './scene/tool-mesh';
@@ -103,7 +104,11 @@ export class App {
   readonly settings: Settings;
   private recorder: Recorder | null = null;
   /** Live replay: k counts steps; the pose after step k is sample(k·dt), as in replay.rs. */
-  private player: { player: RecordingPlayer; k: number; name: string } | null = null;
+  /** The replay in progress: its player, the steps taken and to take, its tool (0: none). */
+  private player: { player: RecordingPlayer; k: number; steps: number; name: string; tool: 0 | 1 | 2 } | null = null;
+  private gui: GUI | null = null;
+  /** The last replay that ran to its end: its name, steps and the volumes after its last step. */
+  lastReplay: { name: string; steps: number; volumes: Volumes } | null = null;
   private lastTime = -1;
   private fps = 0;
   private msPerStep = 0;
@@ -176,7 +181,7 @@ export class App {
     this.xr.onPrimary = () => this.study.primary();
     this.rebuild();
     this.readDefaultParams();
-    buildGui(this.settings, {
+    this.gui = buildGui(this.settings, {
       rebuild: () => this.rebuild(),
       params: () => this.applyParams(),
       reset: () => this.resetRice(),
@@ -206,7 +211,7 @@ export class App {
       latticeParam: preset.param,
       model,
       seed: this.settings.seed,
-      volumeM3: this.settings.riceML * 1e-6,
+      volumeM3: this.settings.riceML / 1e6, // mL → m³, correctly rounded (800 × 1e-6 is not 0.0008)
     });
     sim.heapMound(MOUND_RADIUS_M);
     const scene = new THREE.Scene();
@@ -424,12 +429,18 @@ export class App {
   private simStep(h: number): void {
     if (this.stepError) return;
     let pose: Pose;
+    let replayedTool: Pose | null = null;
+    const replaying = this.player !== null;
+    let finished: { name: string; steps: number } | null = null;
     if (this.player) {
+      // As crates/chahan/src/replay.rs: the tool's pose, then the step to the pan's pose at k·dt.
       const t = ++this.player.k * h;
       pose = this.player.player.sample(t);
+      if (this.player.tool !== 0) replayedTool = this.player.player.sampleTool(t);
       this.driver.snapTo(pose);
-      if (this.player.player.done(t)) {
+      if (this.player.k >= this.player.steps) {
         toast(`Replay of ${this.player.name} finished.`);
+        finished = { name: this.player.name, steps: this.player.k };
         this.stopReplay();
       }
     } else {
@@ -439,11 +450,15 @@ export class App {
     try {
       const tool = this.toolControl.pose();
       for (const w of this.worlds) {
-        // The second hand: take up, put down or move the tool before the step.
-        if (w.sim.tool().kind !== this.toolControl.kind) w.sim.setTool(this.toolControl.kind, tool);
+        // The second hand: take up, put down or move the tool before the step. A replay's tool
+        // (or its having none) is the recording's, not the hand's.
+        if (replayedTool) w.sim.setToolPose(replayedTool);
+        else if (replaying) continue;
+        else if (w.sim.tool().kind !== this.toolControl.kind) w.sim.setTool(this.toolControl.kind, tool);
         else if (this.toolControl.kind !== 0) w.sim.setToolPose(tool);
       }
       for (const w of this.worlds) w.sim.step(h, pose);
+      if (finished) this.lastReplay = { ...finished, volumes: this.primary.sim.volumes() };
     } catch (e) {
       // Should not happen (inputs are filtered); stop stepping rather than spam errors.
       this.stepError = (e as Error).message;
@@ -611,7 +626,7 @@ export class App {
       const preset = latticePreset(this.settings.lattice);
       const sim = this.primary.sim;
       const scene = recordedScene({
-        volumeM3: this.settings.riceML * 1e-6,
+        volumeM3: this.settings.riceML / 1e6, // mL → m³, correctly rounded (800 × 1e-6 is not 0.0008)
         container: this.settings.container,
         lattice: preset,
         model: this.settings.model,
@@ -636,11 +651,36 @@ export class App {
       toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
       return;
     }
-    this.resetRice();
+    // As `chahan replay`: in the recording's scene (serving, container, lattice, model,
+    // parameters, seed), the serving spread evenly, the pan put at the first pose at rest and
+    // the tool taken up at its first pose, stepped at the file's poses. So the app shows the run
+    // the CLI computes, bit for bit (e2e/08-replay).
+    const { settings, notes } = settingsFromScene(rec.header.scene, LATTICE_PRESETS, 1 / SIM_DT);
+    Object.assign(this.settings, settings);
+    this.rebuild();
+    this.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
     const player = new RecordingPlayer(rec);
-    this.player = { player, k: 0, name };
-    this.driver.snapTo(player.sample(0));
-    toast(`Replaying ${name} (${player.duration.toFixed(1)} s).`, 4000);
+    const first = player.sample(0);
+    const toolName = rec.header.tool;
+    const tool = toolName === 'spatula' ? 1 : toolName === 'ladle' ? 2 : 0;
+    const firstTool = tool !== 0 ? player.sampleTool(0) : null;
+    try {
+      for (const w of this.worlds) w.sim.reset(this.settings.seed);
+      if (!Number.isNaN(this.settings.reposeDeg)) this.applyParams();
+      for (const w of this.worlds) {
+        w.sim.teleport(first);
+        if (firstTool) w.sim.setTool(tool as 1 | 2, firstTool);
+        w.view.update();
+      }
+    } catch (e) {
+      toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
+      this.resetRice();
+      return;
+    }
+    this.player = { player, k: 0, steps: player.stepCount(1 / SIM_DT), name, tool: firstTool ? (tool as 1 | 2) : 0 };
+    this.driver.snapTo(first);
+    const also = notes.length > 0 ? ` (${notes.join('; ')})` : '';
+    toast(`Replaying ${name} (${player.duration.toFixed(1)} s)${also}.`, 4000);
   }
 
   stopReplay(): void {

@@ -124,6 +124,21 @@ describe('RecordingPlayer', () => {
     expect(pl.done(2)).toBe(true);
     expect(pl.sample(1).p[0]).toBe(0); // rewinding works
   });
+  it('plays the tool track as the pan\'s (Recording::tool_pose_at), and covers the file in replay.rs\'s steps', () => {
+    const text = readFileSync(new URL('../../recordings/spatula-push.jsonl', import.meta.url), 'utf8');
+    const rec = parseRecording(text);
+    const pl = new RecordingPlayer(rec);
+    const [a, b] = [rec.samples[10]!, rec.samples[11]!];
+    expect(pl.sampleTool(a.t)).toEqual(a.tool);
+    const mid = pl.sampleTool((a.t + b.t) / 2)!;
+    for (let i = 0; i < 3; i++) expect(mid.p[i]).toBeCloseTo((a.tool!.p[i]! + b.tool!.p[i]!) / 2, 12);
+    expect(pl.sampleTool(1e9)).toEqual(rec.samples[rec.samples.length - 1]!.tool);
+    expect(new RecordingPlayer({ header: newHeader(), samples: [{ t: 0, p: [0, 0.15, 0], q: [0, 0, 0, 1] }] }).sampleTool(0)).toBeNull();
+    // ceil(duration · hz − 1e-9): 13.9 s at 120 Hz is 1668 steps (the CLI's count).
+    expect(pl.duration).toBe(13.9);
+    expect(pl.stepCount(120)).toBe(1668);
+    expect(pl.stepCount(60)).toBe(834);
+  });
 });
 
 describe('Recorder', () => {

@@ -2,7 +2,8 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import type { ChahanModule } from '../src/wasm/chahan';
 import { loadChahan } from './wasm-module';
 import { Container, LatticeKind } from '../src/wasm/abi';
-import { recordedScene } from '../src/recording/scene';
+import { recordedScene, settingsFromScene } from '../src/recording/scene';
+import { LATTICE_PRESETS } from '../src/sim/presets';
 import { newHeader, serialiseRecording } from '../src/recording/format';
 
 let mod: ChahanModule;
@@ -46,5 +47,26 @@ describe('the scene written into recordings', () => {
     const text = serialiseRecording({ header: newHeader({ scene }), samples: [{ t: 0, p: [0, 0.15, 0], q: [0, 0, 0, 1] }] });
     expect(JSON.parse(text.split('\n')[0]!).scene).toEqual(scene);
     expect(mod.parseRecording(text).header.scene).toEqual(scene); // as the model read it
+  });
+});
+
+describe('replaying a recording in its scene', () => {
+  it('takes serving, container, lattice, model, seed and parameters from the scene, as chahan replay does', () => {
+    const scene = { volume_m3: 0.0012, container: 'square-tray', lattice: 'ring:10', model: 'lattice-only', parameters: { repose_angle_deg: 30, mu_static: 0.5, mu_kinetic: 0.4 }, seed: 7, hz: 120 };
+    const { settings, notes } = settingsFromScene(scene, LATTICE_PRESETS, 120);
+    expect(settings).toEqual({ riceML: 1200, container: Container.SquareTray, lattice: 'ring-10', model: 'lattice-only [14]', compare: false, seed: 7, reposeDeg: 30, muStatic: 0.5, muKinetic: 0.4 });
+    expect(notes).toEqual([]);
+    // mL back to m³ as the app does (÷ 1e6) gives the scene's serving to the bit.
+    expect(settings.riceML! / 1e6).toBe(0.0012);
+  });
+  it('says what it cannot follow, and leaves the settings alone without a scene', () => {
+    const { settings, notes } = settingsFromScene({ lattice: 'square:0.0031', hz: 90 }, LATTICE_PRESETS, 120);
+    expect(settings.lattice).toBeUndefined();
+    expect(notes).toEqual(['lattice square:0.0031 is not offered here: replayed on the current one', 'recorded at 90 Hz, replayed at 120 Hz']);
+    expect(settingsFromScene(undefined, LATTICE_PRESETS, 120)).toEqual({ settings: {}, notes: [] });
+  });
+  it('finds a square preset by its spacing', () => {
+    const preset = LATTICE_PRESETS.find((p) => p.kind === LatticeKind.Square)!;
+    expect(settingsFromScene({ lattice: `square:${preset.param}` }, LATTICE_PRESETS, 120).settings.lattice).toBe(preset.key);
   });
 });

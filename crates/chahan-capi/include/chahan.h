@@ -75,6 +75,11 @@ double chahan_sim_get_param(const ChahanSim *sim, uint32_t param);
 int32_t chahan_sim_step(ChahanSim *sim, double dt_s, double px, double py, double pz,
                         double qx, double qy, double qz, double qw);
 
+/* Puts the pan at a world pose, at rest, without stepping (no acceleration is felt): as
+ * `chahan replay` does with a recording's first pose. Refuses a non-finite pose. */
+int32_t chahan_sim_teleport(ChahanSim *sim, double px, double py, double pz, double qx,
+                            double qy, double qz, double qw);
+
 const char *chahan_sim_last_error(const ChahanSim *sim);
 uint32_t chahan_sim_last_error_len(const ChahanSim *sim);
 

@@ -383,6 +383,44 @@ pub unsafe extern "C" fn chahan_sim_step(
     }
 }
 
+/// Puts the pan at a world pose, at rest, without stepping (`Simulation::teleport`): what
+/// `chahan replay` does with a recording's first pose before its first step.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)] // a pose, as chahan_sim_step takes it
+pub unsafe extern "C" fn chahan_sim_teleport(
+    sim: *mut Handle,
+    px: f64,
+    py: f64,
+    pz: f64,
+    qx: f64,
+    qy: f64,
+    qz: f64,
+    qw: f64,
+) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    let pose = PanPose::new(
+        Vec3::new(px, py, pz),
+        Quat {
+            x: qx,
+            y: qy,
+            z: qz,
+            w: qw,
+        },
+    );
+    match h.sim.teleport(pose) {
+        Ok(()) => {
+            h.refresh();
+            OK
+        }
+        Err(e) => {
+            h.error = e.to_string();
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+
 sim_getter!(chahan_sim_last_error -> *const u8, std::ptr::null(), |h| h.error.as_ptr());
 sim_getter!(chahan_sim_last_error_len -> u32, 0, |h| h.error.len() as u32);
 

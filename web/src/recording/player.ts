@@ -22,7 +22,9 @@ export class RecordingPlayer {
     const filter = new PoseGlitchFilter();
     this.samples = recording.samples.map((s) => {
       const good = filter.push(s) ?? { p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] };
-      return { t: s.t, p: good.p, q: good.q } as Sample;
+      const kept: Sample = { t: s.t, p: good.p, q: good.q };
+      if (s.tool) kept.tool = s.tool;
+      return kept;
     });
     this.filtered = filter.rejected;
   }
@@ -48,6 +50,27 @@ export class RecordingPlayer {
     const b = s[this.cursor + 1]!;
     const u = (tt - a.t) / (b.t - a.t);
     return { p: vecLerp(a.p, b.p, u), q: quatNlerp(a.q, b.q, u) };
+  }
+
+  /**
+   * The tool's pose at recording time t (version 2 recordings), interpolated as `sample` does
+   * the pan's (Recording::tool_pose_at), or null when the recording has no tool track.
+   */
+  sampleTool(t: number): Pose | null {
+    const s = this.samples;
+    if (!s[0]!.tool) return null;
+    // `sample` moved the cursor for this t; the tool shares the samples' times.
+    this.sample(t);
+    const a = s[this.cursor]!;
+    if (t <= a.t || this.cursor === s.length - 1) return { p: [...a.tool!.p], q: [...a.tool!.q] };
+    const b = s[this.cursor + 1]!;
+    const u = (t - a.t) / (b.t - a.t);
+    return { p: vecLerp(a.tool!.p, b.tool!.p, u), q: quatNlerp(a.tool!.q, b.tool!.q, u) };
+  }
+
+  /** Steps of 1/hz that cover the recording, as crates/chahan/src/replay.rs's `step_count`. */
+  stepCount(hz: number): number {
+    return Math.max(0, Math.ceil(this.duration * hz - 1e-9));
   }
 
   done(t: number): boolean {

@@ -5,6 +5,7 @@
  */
 import { Container, LatticeKind } from '../wasm/abi';
 import type { LatticePreset } from '../sim/presets';
+import type { Settings } from '../ui/gui';
 
 export interface RecordedScene {
   volume_m3: number;
@@ -46,4 +47,47 @@ export function recordedScene(o: {
   // A comparison of models has no single model to replay: leave it to the replayer's default.
   if (MODEL_NAMES.includes(o.model)) scene.model = o.model;
   return scene;
+}
+
+/** The app's settings key of each model name a scene may carry (MODEL_OPTIONS). */
+const MODEL_SETTING: Record<string, string> = {
+  thesis: 'thesis',
+  'thesis-strict': 'thesis-strict',
+  'lattice-only': 'lattice-only [14]',
+};
+
+/**
+ * The settings that replay a recording in the scene it was made in, as `chahan replay` does
+ * with its header's scene (crates/chahan/src/recorded_scene.rs), and a note for each part the
+ * app cannot follow (a lattice it does not offer, another step rate). A recording without a
+ * scene keeps the current settings. `stepHz` is the app's fixed step rate.
+ */
+export function settingsFromScene(scene: unknown, presets: readonly LatticePreset[], stepHz: number): { settings: Partial<Settings>; notes: string[] } {
+  const settings: Partial<Settings> = {};
+  const notes: string[] = [];
+  if (typeof scene !== 'object' || scene === null) return { settings, notes };
+  const s = scene as Partial<RecordedScene>;
+  if (typeof s.volume_m3 === 'number') settings.riceML = s.volume_m3 * 1e6;
+  const container = Object.entries(CONTAINER_NAMES).find(([, name]) => name === s.container);
+  if (container) settings.container = Number(container[0]);
+  if (typeof s.lattice === 'string') {
+    const [kind, value] = s.lattice.split(':');
+    const param = Number(value);
+    const preset = presets.find((p) => (kind === 'ring' ? p.kind === LatticeKind.Ring : kind === 'square' && p.kind === LatticeKind.Square) && Math.abs(p.param - param) <= 1e-12 * Math.max(1, param));
+    if (preset) settings.lattice = preset.key;
+    else notes.push(`lattice ${s.lattice} is not offered here: replayed on the current one`);
+  }
+  if (typeof s.model === 'string' && MODEL_SETTING[s.model]) {
+    settings.model = MODEL_SETTING[s.model];
+    settings.compare = false;
+  }
+  if (typeof s.seed === 'number') settings.seed = s.seed;
+  const p = s.parameters;
+  if (p) {
+    if (typeof p.repose_angle_deg === 'number') settings.reposeDeg = p.repose_angle_deg;
+    if (typeof p.mu_static === 'number') settings.muStatic = p.mu_static;
+    if (typeof p.mu_kinetic === 'number') settings.muKinetic = p.mu_kinetic;
+  }
+  if (typeof s.hz === 'number' && s.hz !== stepHz) notes.push(`recorded at ${s.hz} Hz, replayed at ${stepHz} Hz`);
+  return { settings, notes };
 }

@@ -66,6 +66,7 @@ export interface ChahanExports {
     qz: number,
     qw: number,
   ): number;
+  chahan_sim_teleport(sim: Ptr, px: number, py: number, pz: number, qx: number, qy: number, qz: number, qw: number): number;
   chahan_sim_last_error(sim: Ptr): Ptr;
   chahan_sim_last_error_len(sim: Ptr): number;
   chahan_sim_volumes(sim: Ptr): Ptr;
@@ -146,6 +147,7 @@ export const REQUIRED_EXPORTS: readonly (keyof ChahanExports)[] = [
   'chahan_sim_set_param',
   'chahan_sim_get_param',
   'chahan_sim_step',
+  'chahan_sim_teleport',
   'chahan_sim_last_error',
   'chahan_sim_last_error_len',
   'chahan_sim_volumes',

@@ -380,6 +380,12 @@ export class ChahanSim {
     this.check(this.e.chahan_sim_step(this.h(), dt, p[0], p[1], p[2], q[0], q[1], q[2], q[3]), 'step');
   }
 
+  /** Puts the pan at `pose` (world), at rest, without stepping: a replay's first pose. */
+  teleport(pose: Pose): void {
+    const { p, q } = pose;
+    this.check(this.e.chahan_sim_teleport(this.h(), p[0], p[1], p[2], q[0], q[1], q[2], q[3]), 'teleport');
+  }
+
   reset(seed: number): void {
     this.check(this.e.chahan_sim_reset(this.h(), seed >>> 0), 'reset');
   }

@@ -138,6 +138,16 @@ static void check_step(void) {
     CHECK(chahan_sim_reset(sim, 2u) == CHAHAN_OK, "reset");
     v = chahan_sim_volumes(sim);
     CHECK(fabs(v[1] - serving) < 1e-12 && chahan_sim_step_time_s(sim) == 0.0, "reset state");
+    /* Teleported 10 cm lower and held there: at rest, so nothing leaves the floor (stepped
+     * there without it, the floor drops 10 cm in a step and the rice takes off). */
+    CHECK(chahan_sim_teleport(sim, 0, 0.05, 0, 0, 0, 0, 1) == CHAHAN_OK, "teleport");
+    CHECK(chahan_sim_teleport(sim, 0, NAN, 0, 0, 0, 0, 1) == CHAHAN_E_INVALID_ARGUMENT,
+          "a NaN pose teleported to");
+    CHECK(chahan_sim_step_time_s(sim) == 0.0, "teleport took time");
+    CHECK(chahan_sim_step(sim, 1.0 / 120.0, 0, 0.05, 0, 0, 0, 0, 1) == CHAHAN_OK, "step there");
+    v = chahan_sim_volumes(sim);
+    CHECK(fabs(v[1] - serving) < 1e-12 && v[2] == 0.0, "a teleported pan felt a jump: air %g m^3",
+          v[2]);
     CHECK(chahan_sim_set_param(sim, CHAHAN_PARAM_REPOSE_ANGLE_DEG, NAN) ==
               CHAHAN_E_INVALID_ARGUMENT,
           "a NaN angle of repose accepted");
