@@ -86,6 +86,11 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
     };
     let tilt = workload::tilt_to_spill();
     let slide = workload::slide_wall_to_wall();
+    let throttle = real_time_throttle();
+    if let Some(t) = &throttle {
+        // Always on stderr, also with --json: it says the slowest steps are not the model's.
+        eprintln!("bench: warning: {t}");
+    }
 
     // Native: every size, both windows.
     let mut results: Vec<SizeResult> = Vec::new();
@@ -179,7 +184,7 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
         }
         println!(
             "{}",
-            json!({"kind": "machine", "cpu": machine.0, "cores": machine.1, "wasm": wasm.status()})
+            json!({"kind": "machine", "cpu": machine.0, "cores": machine.1, "wasm": wasm.status(), "real_time_throttle": throttle})
         );
     } else {
         print_tables(
@@ -1014,6 +1019,40 @@ fn budget_json(b: &Budget, wasm: &WasmRun) -> Value {
         }
     }
     o
+}
+
+/// Linux's real-time throttling (`kernel.sched_rt_runtime_us`, 950 000 of every 1 000 000 µs by
+/// default) stops a SCHED_FIFO or SCHED_RR task that has run 0.95 s of a second for the rest of
+/// it. A bench run at real-time priority (`chrt -f`, so that other processes cannot preempt a
+/// step) replays for longer than that, so some step takes 50 ms more: that was the slide row's
+/// unexplained 56 ms slowest step. Returns a warning when this process runs at a real-time
+/// policy under a throttle; `None` otherwise (not real-time, throttling off, or not Linux).
+fn real_time_throttle() -> Option<String> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command's closing parenthesis start at field 3; `policy` is field 41.
+    let policy: u32 = stat
+        .rsplit_once(')')?
+        .1
+        .split_whitespace()
+        .nth(41 - 3)?
+        .parse()
+        .ok()?;
+    const SCHED_FIFO: u32 = 1;
+    const SCHED_RR: u32 = 2;
+    if policy != SCHED_FIFO && policy != SCHED_RR {
+        return None;
+    }
+    let read = |f: &str| std::fs::read_to_string(f).ok()?.trim().parse::<i64>().ok();
+    let runtime = read("/proc/sys/kernel/sched_rt_runtime_us")?;
+    let period = read("/proc/sys/kernel/sched_rt_period_us")?;
+    (runtime >= 0).then(|| {
+        format!(
+            "real-time throttling is on ({runtime} of every {period} µs): a run at real-time \
+             priority is stopped for {} ms once a second, and the slowest steps include it \
+             (sysctl -w kernel.sched_rt_runtime_us=-1 for the run)",
+            (period - runtime) / 1000
+        )
+    })
 }
 
 fn machine() -> (String, usize) {
