@@ -639,6 +639,39 @@ mod tests {
     use crate::lattice::LatticeSpec;
 
     #[test]
+    fn pile_limit_holds_a_pushed_bank_while_the_floor_presses_and_not_with_the_pan_on_its_side() {
+        let l = Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap();
+        let before = vec![0.01; l.len()];
+        // A bank pushed up towards +x, far steeper than the allowed rise of 0.2 per metre.
+        let bank: Vec<f64> = l.x.iter().map(|&x| 0.01 + 0.3 * x.max(0.0)).collect();
+        let pile = PileLimit {
+            direction: [1.0, 0.0],
+            slope: 0.2,
+            before_m: &before,
+        };
+        let at = |deg: f64| {
+            let t = f64::to_radians(deg);
+            Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0)
+        };
+        let mut h = bank.clone();
+        let (moved, _) = limit_pile(&l, &mut h, at(30.0), pile, 1e-6, 12, None);
+        assert!(moved > 0.0);
+        let (v0, v1): (f64, f64) = (bank.iter().sum(), h.iter().sum());
+        assert!((v1 / v0 - 1.0).abs() < 1e-13, "volume {v0} -> {v1}");
+        // At 88° the floor carries only cos 88° = 3.5 % of the weight (under 5 %): the pan is on
+        // its side, the spill boundary empties it, and the wall holds nothing back. Nor with
+        // no force at all.
+        for force in [at(88.0), Vec3::new(0.0, 0.0, 0.0)] {
+            let mut h = bank.clone();
+            assert_eq!(
+                limit_pile(&l, &mut h, force, pile, 1e-6, 12, None),
+                (0.0, 0.0)
+            );
+            assert_eq!(h, bank);
+        }
+    }
+
+    #[test]
     fn collapse_conserves_volume_and_limits_every_slope() {
         let l = Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap();
         let mut h = vec![0.0; l.len()];

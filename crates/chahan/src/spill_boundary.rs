@@ -238,6 +238,58 @@ mod tests {
     }
 
     #[test]
+    fn rice_above_k_drains_first_where_the_lowest_rim_is_nearest_whichever_side_it_is_on() {
+        use crate::lattice::LatticeSpec;
+        let tray = Container::square_tray(); // ±0.15 m
+        let lattice = Lattice::new(&tray, LatticeSpec::Square { spacing_m: 0.01 }).unwrap();
+        let (u, dt, excess) = (0.15, 1.0 / 120.0, 0.01);
+        // Tilted towards +z, then towards −x: the lowest rim is that side's edge.
+        for (force, rim) in [
+            (Vec3::new(0.0, -9.81 * 0.6, 9.81 * 0.8), [0.0, 0.15]),
+            (Vec3::new(-9.81 * 0.8, -9.81 * 0.6, 0.0), [-0.15, 0.0]),
+        ] {
+            let a = boundary_a(&tray, force, 35f64.to_radians());
+            assert_eq!(tray.edges()[a.lowest_edge].midpoint(), rim);
+            let height = vec![excess; lattice.len()];
+            let mut boundary = vec![0.0; lattice.len()];
+            let mut held = vec![0.0; lattice.len()];
+            drain_towards_rim(
+                &tray,
+                &lattice,
+                &a,
+                &height,
+                u,
+                dt,
+                &mut boundary,
+                &mut held,
+            );
+            for i in 0..lattice.len() {
+                // de/dt = −(u/r)(e + ε) over the step, r the distance to that rim's middle.
+                let r = libm::hypot(lattice.x[i] - rim[0], lattice.z[i] - rim[1])
+                    .max(0.5 * lattice.spacing_m);
+                let e = (excess + DRAIN_END_DEPTH_M) * (-dt * u / r).exp() - DRAIN_END_DEPTH_M;
+                assert!((held[i] - e).abs() < 1e-15, "point {i}: {} vs {e}", held[i]);
+                assert_eq!(boundary[i], held[i]);
+            }
+            // In one step 1.5 cm from the rim 6 % has left, across the pan under 1 %.
+            let at = |x: f64, z: f64| {
+                let i = (0..lattice.len())
+                    .min_by(|&i, &j| {
+                        let d = |k: usize| libm::hypot(lattice.x[k] - x, lattice.z[k] - z);
+                        d(i).total_cmp(&d(j))
+                    })
+                    .unwrap();
+                held[i]
+            };
+            let (near, far) = (
+                at(rim[0] * 0.9, rim[1] * 0.9),
+                at(-rim[0] * 0.9, -rim[1] * 0.9),
+            );
+            assert!(near < 0.95 * excess && far > 0.99 * excess, "{near} {far}");
+        }
+    }
+
+    #[test]
     fn boundary_a_matches_3_6_by_hand() {
         let tray = Container::square_tray(); // ±0.15 m, K_S 0.04 m
         let theta = 35f64.to_radians();

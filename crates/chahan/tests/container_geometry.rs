@@ -123,11 +123,18 @@ fn presets_by_name_are_the_documented_containers() {
 /// circumscribed circles, where the discs hand over to the edges.
 #[test]
 fn quick_floor_test_agrees_with_the_edge_by_edge_test_everywhere() {
+    // One floor away from the origin: the cached discs are about the floor's own centre.
+    let shifted: Vec<[f64; 2]> = Container::round_pan()
+        .vertices()
+        .iter()
+        .map(|v| [v[0] + 0.31, v[1] - 0.17])
+        .collect();
     for c in [
         Container::round_pan(),
         Container::square_tray(),
         Container::baking_dish(),
         Container::plate(),
+        Container::new(&shifted, 0.05).expect("a convex polygon"),
     ] {
         let exact = |x: f64, z: f64| c.inside_distance(x, z) >= 0.0;
         let [cx, cz] = c.centre();
