@@ -94,6 +94,20 @@ impl Handle {
         self.volumes = [v.initial_m3, v.pan_m3, v.air_m3, v.plate_m3, v.counter_m3];
         self.bodies[0].pose = pose_array(&self.sim.motion().pose);
     }
+    /// What a call that changes the simulation returns: `OK` with the read-back buffers
+    /// refreshed, or `E_INVALID_ARGUMENT` with the message kept for `chahan_sim_last_error`.
+    fn report<E: std::fmt::Display>(&mut self, result: Result<(), E>) -> i32 {
+        match result {
+            Ok(()) => {
+                self.refresh();
+                OK
+            }
+            Err(e) => {
+                self.error = e.to_string();
+                E_INVALID_ARGUMENT
+            }
+        }
+    }
     fn heap(&self, body: u32) -> Option<&chahan::heap::Heap> {
         match body {
             0 => Some(self.sim.pan()),
@@ -292,16 +306,8 @@ pub unsafe extern "C" fn chahan_sim_heap_mound(sim: *mut Handle, radius_m: f64) 
     let Some(h) = handle_mut(sim) else {
         return E_NULL;
     };
-    match h.sim.heap_into_mound(radius_m) {
-        Ok(()) => {
-            h.refresh();
-            OK
-        }
-        Err(e) => {
-            h.error = e.to_string();
-            E_INVALID_ARGUMENT
-        }
-    }
+    let result = h.sim.heap_into_mound(radius_m);
+    h.report(result)
 }
 
 #[no_mangle]
@@ -361,26 +367,11 @@ pub unsafe extern "C" fn chahan_sim_step(
     let Some(h) = handle_mut(sim) else {
         return E_NULL;
     };
-    let pose = PanPose::new(
-        Vec3::new(px, py, pz),
-        Quat {
-            x: qx,
-            y: qy,
-            z: qz,
-            w: qw,
-        },
-    );
-    let result = h.sim.step(dt_s, pose).map(|_| ());
-    match result {
-        Ok(()) => {
-            h.refresh();
-            OK
-        }
-        Err(e) => {
-            h.error = e.to_string();
-            E_INVALID_ARGUMENT
-        }
-    }
+    let result = h
+        .sim
+        .step(dt_s, pose_from(&[px, py, pz, qx, qy, qz, qw]))
+        .map(|_| ());
+    h.report(result)
 }
 
 /// Puts the pan at a world pose, at rest, without stepping (`Simulation::teleport`): what
@@ -400,25 +391,8 @@ pub unsafe extern "C" fn chahan_sim_teleport(
     let Some(h) = handle_mut(sim) else {
         return E_NULL;
     };
-    let pose = PanPose::new(
-        Vec3::new(px, py, pz),
-        Quat {
-            x: qx,
-            y: qy,
-            z: qz,
-            w: qw,
-        },
-    );
-    match h.sim.teleport(pose) {
-        Ok(()) => {
-            h.refresh();
-            OK
-        }
-        Err(e) => {
-            h.error = e.to_string();
-            E_INVALID_ARGUMENT
-        }
-    }
+    let result = h.sim.teleport(pose_from(&[px, py, pz, qx, qy, qz, qw]));
+    h.report(result)
 }
 
 sim_getter!(chahan_sim_last_error -> *const u8, std::ptr::null(), |h| h.error.as_ptr());
@@ -628,16 +602,10 @@ pub unsafe extern "C" fn chahan_sim_set_tool(
             }
         },
     };
-    match h
+    let result = h
         .sim
-        .set_tool(tool, pose_from(&[px, py, pz, qx, qy, qz, qw]))
-    {
-        Ok(()) => OK,
-        Err(e) => {
-            h.error = e.to_string();
-            E_INVALID_ARGUMENT
-        }
-    }
+        .set_tool(tool, pose_from(&[px, py, pz, qx, qy, qz, qw]));
+    h.report(result)
 }
 
 /// Where the hand holds the tool (world), applied at the next step.
@@ -656,16 +624,10 @@ pub unsafe extern "C" fn chahan_sim_set_tool_pose(
     let Some(h) = handle_mut(sim) else {
         return E_NULL;
     };
-    match h
+    let result = h
         .sim
-        .set_tool_pose(pose_from(&[px, py, pz, qx, qy, qz, qw]))
-    {
-        Ok(()) => OK,
-        Err(e) => {
-            h.error = e.to_string();
-            E_INVALID_ARGUMENT
-        }
-    }
+        .set_tool_pose(pose_from(&[px, py, pz, qx, qy, qz, qw]));
+    h.report(result)
 }
 
 /// The tool held: 0 none, 1 spatula, 2 ladle.
