@@ -11,7 +11,7 @@
 import * as THREE from 'three';
 import type GUI from 'lil-gui';
 import { Body, type ChahanModule, type ChahanSim, type Pose, Param, type Volumes } from './wasm/chahan';
-import { Container, Model, MODEL_NAMES } from './wasm/abi';
+import { Container, Model, MODEL_NAMES, RECORDING_TOOL_NAMES } from './wasm/abi';
 import { DEFAULT_LATTICE, LATTICE_PRESETS, latticePreset, MODEL_OPTIONS } from './sim/presets';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
@@ -29,7 +29,7 @@ import { recordedScene, settingsFromScene } from './recording/scene';
 import { buildKitchen, makeEnvironment, makeKitchenTextures, type KitchenTextures } from './scene/kitchen';
 import { SimView } from './scene/sim-view';
 import { ToolView } from './scene/tool-mesh';
-import { ToolControl } from './input/tool-control';
+import { ToolControl, type ToolKindCode } from './input/tool-control';
 import { aimOnFloor, ToolPointer } from './input/tool-pointer';
 import { ToolGamepad } from './input/tool-gamepad';
 import { makeRiceTextures, type RiceTextures } from './scene/textures';
@@ -103,9 +103,11 @@ export class App {
   private readonly labels: HTMLElement;
   readonly settings: Settings;
   private recorder: Recorder | null = null;
-  /** Live replay: k counts steps; the pose after step k is sample(k·dt), as in replay.rs. */
-  /** The replay in progress: its player, the steps taken and to take, its tool (0: none). */
-  private player: { player: RecordingPlayer; k: number; steps: number; name: string; tool: 0 | 1 | 2 } | null = null;
+  /**
+   * The replay in progress: its player, the steps taken (`k`: the pose after step k is
+   * sample(k·dt), as in replay.rs) and to take, and its tool (0: none).
+   */
+  private player: { player: RecordingPlayer; k: number; steps: number; name: string; tool: ToolKindCode } | null = null;
   private gui: GUI | null = null;
   /** The last replay that ran to its end: its name, steps and the volumes after its last step. */
   lastReplay: { name: string; steps: number; volumes: Volumes } | null = null;
@@ -661,15 +663,16 @@ export class App {
     this.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
     const player = new RecordingPlayer(rec);
     const first = player.sample(0);
-    const toolName = rec.header.tool;
-    const tool = toolName === 'spatula' ? 1 : toolName === 'ladle' ? 2 : 0;
-    const firstTool = tool !== 0 ? player.sampleTool(0) : null;
+    const firstTool = player.sampleTool(0);
+    const toolCode = Object.entries(RECORDING_TOOL_NAMES).find(([, n]) => n === rec.header.tool)?.[0];
+    const tool: ToolKindCode = firstTool && toolCode ? (Number(toolCode) as ToolKindCode) : 0;
     try {
       for (const w of this.worlds) w.sim.reset(this.settings.seed);
+      // The scene's parameters: rebuild() skips them when nothing structural changed.
       if (!Number.isNaN(this.settings.reposeDeg)) this.applyParams();
       for (const w of this.worlds) {
         w.sim.teleport(first);
-        if (firstTool) w.sim.setTool(tool as 1 | 2, firstTool);
+        if (tool !== 0) w.sim.setTool(tool, firstTool!);
         w.view.update();
       }
     } catch (e) {
@@ -677,7 +680,7 @@ export class App {
       this.resetRice();
       return;
     }
-    this.player = { player, k: 0, steps: player.stepCount(1 / SIM_DT), name, tool: firstTool ? (tool as 1 | 2) : 0 };
+    this.player = { player, k: 0, steps: player.stepCount(1 / SIM_DT), name, tool };
     this.driver.snapTo(first);
     const also = notes.length > 0 ? ` (${notes.join('; ')})` : '';
     toast(`Replaying ${name} (${player.duration.toFixed(1)} s)${also}.`, 4000);

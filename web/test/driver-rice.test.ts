@@ -7,7 +7,8 @@
  */
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { ChahanModule, ChahanSim, Pose } from '../src/wasm/chahan';
+import type { ChahanModule, ChahanSim } from '../src/wasm/chahan';
+import { quatAngle, tiltOf } from '../src/math/pose';
 import { PanControl } from '../src/input/pan-control';
 import { PanDriver } from '../src/input/pan-driver';
 import { RecordingPlayer } from '../src/recording/player';
@@ -40,9 +41,11 @@ describe('the driver does not throw the rice', () => {
       const control = new PanControl();
       control.setTilt(0, -Math.PI / 6, 'keyboard');
       expect(run(sim, driver, control, 5)).toBe(0);
+      expect(tiltOf(driver.current().q).tiltZ).toBeCloseTo(-Math.PI / 6, 6); // it did tilt
       control.level();
       // With a rate limit alone (the velocity jumping to 2.5 rad/s and back) 386 mL took off.
       expect(run(sim, driver, control, 2)).toBe(0);
+      expect(quatAngle(driver.current().q, [0, 0, 0, 1])).toBeLessThan(1e-6); // and is level
       expect(sim.volumes().pan).toBeCloseTo(SERVING_M3, 12);
     } finally {
       sim.free();
@@ -57,9 +60,8 @@ describe('the driver does not throw the rice', () => {
     try {
       const driver = new PanDriver();
       const control = new PanControl();
-      let pose: Pose = player.sample(0);
-      for (let k = 1; !player.done(k * H); k++) {
-        pose = player.sample(k * H);
+      for (let k = 1; k <= player.stepCount(1 / H); k++) {
+        const pose = player.sample(k * H);
         driver.snapTo(pose);
         sim.step(H, pose);
       }

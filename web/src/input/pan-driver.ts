@@ -5,9 +5,10 @@
  * of rice has inertia and a wrist has a top speed. Feeding the model a step change in
  * orientation would be an infinite angular velocity; the granular model would (correctly) fling
  * the rice. So targets pass a first-order lag with a rate limit and an acceleration limit,
- * which keeps the pose and its rates continuous and both rates and accelerations bounded (a
- * velocity that jumps is an unbounded acceleration, and that throws the rice too). Tracked 6-DoF input (XR) is already physical, so it only
- * gets a generous slew limit that matters when tracking re-acquires after a dropout.
+ * which keeps the pose and its rates continuous and both bounded (a velocity that jumps is an
+ * unbounded acceleration, and that throws the rice too). Tracked 6-DoF input (XR) is already
+ * physical, so it only gets a generous slew limit that matters when tracking re-acquires after
+ * a dropout.
  */
 import type { Pose, Vec3 } from '../wasm/chahan';
 import {

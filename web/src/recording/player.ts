@@ -40,16 +40,7 @@ export class RecordingPlayer {
    * crates/chahan/src/replay.rs, so a live replay feeds the model the same poses as the CLI.
    */
   sample(t: number): Pose {
-    const s = this.samples;
-    const tt = t;
-    if (this.cursor > 0 && s[this.cursor]!.t > tt) this.cursor = 0; // rewound
-    while (this.cursor + 1 < s.length && s[this.cursor + 1]!.t <= tt) this.cursor++;
-    const a = s[this.cursor]!;
-    // Exact samples (and the clamped ends) verbatim, like Recording::pose_at.
-    if (tt <= a.t || this.cursor === s.length - 1) return { p: [...a.p], q: [...a.q] };
-    const b = s[this.cursor + 1]!;
-    const u = (tt - a.t) / (b.t - a.t);
-    return { p: vecLerp(a.p, b.p, u), q: quatNlerp(a.q, b.q, u) };
+    return this.at(t, (x) => x);
   }
 
   /**
@@ -57,15 +48,21 @@ export class RecordingPlayer {
    * the pan's (Recording::tool_pose_at), or null when the recording has no tool track.
    */
   sampleTool(t: number): Pose | null {
+    return this.samples[0]!.tool ? this.at(t, (x) => x.tool!) : null;
+  }
+
+  /** One pose of the samples (`pick`: the pan's or the tool's) at time t, as Recording::pose_at. */
+  private at(t: number, pick: (s: Sample) => Pose): Pose {
     const s = this.samples;
-    if (!s[0]!.tool) return null;
-    // `sample` moved the cursor for this t; the tool shares the samples' times.
-    this.sample(t);
-    const a = s[this.cursor]!;
-    if (t <= a.t || this.cursor === s.length - 1) return { p: [...a.tool!.p], q: [...a.tool!.q] };
-    const b = s[this.cursor + 1]!;
-    const u = (t - a.t) / (b.t - a.t);
-    return { p: vecLerp(a.tool!.p, b.tool!.p, u), q: quatNlerp(a.tool!.q, b.tool!.q, u) };
+    if (this.cursor > 0 && s[this.cursor]!.t > t) this.cursor = 0; // rewound
+    while (this.cursor + 1 < s.length && s[this.cursor + 1]!.t <= t) this.cursor++;
+    const a = pick(s[this.cursor]!);
+    // Exact samples (and the clamped ends) verbatim, like Recording::pose_at.
+    if (t <= s[this.cursor]!.t || this.cursor === s.length - 1) return { p: [...a.p], q: [...a.q] };
+    const next = s[this.cursor + 1]!;
+    const b = pick(next);
+    const u = (t - s[this.cursor]!.t) / (next.t - s[this.cursor]!.t);
+    return { p: vecLerp(a.p, b.p, u), q: quatNlerp(a.q, b.q, u) };
   }
 
   /** Steps of 1/hz that cover the recording, as crates/chahan/src/replay.rs's `step_count`. */
