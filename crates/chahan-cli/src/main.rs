@@ -4,6 +4,7 @@
 mod args;
 mod bench;
 mod collapse;
+mod digest;
 mod plausibility;
 mod plot;
 mod recordings;
@@ -41,6 +42,7 @@ enum Command {
     Bench(bench::BenchArgs),
     MakeRecordings(MakeRecordingsArgs),
     Soak(soak::SoakArgs),
+    Digest(digest::DigestArgs),
 }
 
 fn main() -> ExitCode {
@@ -76,11 +78,12 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Bench(a)) => bench::command(a),
         Some(Command::MakeRecordings(a)) => make_recordings(a),
         Some(Command::Soak(a)) => soak::command(a),
+        Some(Command::Digest(a)) => digest::command(a),
     }
 }
 
 /// Steps per second where neither `--hz` nor a recording's scene says.
-const DEFAULT_HZ: f64 = 120.0;
+pub(crate) const DEFAULT_HZ: f64 = 120.0;
 
 /// The model configuration a command runs.
 pub struct ModelOptions {
