@@ -42,7 +42,7 @@ struct BodyBuffers {
 }
 
 impl BodyBuffers {
-    fn new(heap: &chahan::heap::Heap, pose: &PanPose) -> BodyBuffers {
+    fn new(heap: &chahan::Heap, pose: &PanPose) -> BodyBuffers {
         let l = &heap.lattice;
         BodyBuffers {
             xz: (0..l.len())
@@ -108,7 +108,7 @@ impl Handle {
             }
         }
     }
-    fn heap(&self, body: u32) -> Option<&chahan::heap::Heap> {
+    fn heap(&self, body: u32) -> Option<&chahan::Heap> {
         match body {
             0 => Some(self.sim.pan()),
             1 => Some(self.sim.plate()),
@@ -594,7 +594,7 @@ pub unsafe extern "C" fn chahan_sim_set_tool(
     };
     let tool = match kind {
         0 => None,
-        k => match chahan::tool::ToolKind::from_code(k) {
+        k => match chahan::ToolKind::from_code(k) {
             Some(t) => Some(t),
             None => {
                 h.error = format!("unknown tool kind {k} (0 none, 1 spatula, 2 ladle)");

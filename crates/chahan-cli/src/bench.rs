@@ -1343,7 +1343,7 @@ fn with_spatula_held(r: &chahan::recording::Recording) -> chahan::recording::Rec
         r.pose_at(0.0).position_m + Vec3::new(0.0, 0.046, 0.0),
         Quat::from_axis_angle(Vec3::new(0.0, 0.0, 1.0), -core::f64::consts::FRAC_PI_2),
     );
-    r.tool = Some(chahan::tool::ToolKind::Spatula);
+    r.tool = Some(chahan::ToolKind::Spatula);
     r.samples.iter_mut().for_each(|s| s.tool = Some(upright));
     r
 }

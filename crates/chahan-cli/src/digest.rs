@@ -102,8 +102,8 @@ pub fn command(a: DigestArgs) -> Result<(), CliError> {
     };
     for file in &files {
         let name = file.display();
-        let text = std::fs::read_to_string(file)
-            .map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+        let text =
+            std::fs::read_to_string(file).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
         let recording = chahan::recording::parse(&text)
             .map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
         for model in [Model::Thesis, Model::ThesisStrict, Model::LatticeOnly] {

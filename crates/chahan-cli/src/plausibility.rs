@@ -5,7 +5,6 @@
 
 use std::path::PathBuf;
 
-use chahan::deformation_surface::moments;
 use chahan::{PanPose, Quat, Simulation, Vec3};
 
 use crate::args::{number_in, CliError, ModelArgs};
@@ -136,7 +135,7 @@ fn step(sim: &mut Simulation, deg: f64) -> Result<(), CliError> {
 }
 
 fn centroid_x(sim: &Simulation) -> f64 {
-    moments(&sim.pan().lattice, &sim.pan().height_m).centroid_m[0]
+    sim.pan_centroid_m()[0]
 }
 
 /// The tilt at which the centroid first moves by more than 1 mm, tilting at 1°/s.

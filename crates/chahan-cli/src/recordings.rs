@@ -7,12 +7,12 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use chahan::math::{Quat, Vec3};
-use chahan::pose::PanPose;
-use chahan::recorded_scene::RecordedScene;
 use chahan::recording::Recording;
-use chahan::tool::ToolKind;
+use chahan::PanPose;
+use chahan::RecordedScene;
+use chahan::ToolKind;
 use chahan::{LatticeSpec, Model, Params};
+use chahan::{Quat, Vec3};
 
 /// Sampling rate of the shipped recordings, Hz.
 pub const HZ: f64 = 120.0;

@@ -5,17 +5,17 @@
 //!
 //! The run is a sequence of episodes; each is a fresh simulation of one (container, model)
 //! pair, taken in turn, with a random serving, put through [`EPISODE_S`] of random motions.
-//! The motions are drawn with `chahan::rng::uniform(seed, episode, draw)`, so a seed gives
+//! The motions are drawn with `chahan::uniform(seed, episode, draw)`, so a seed gives
 //! the same soak every time. Step times are measured with `std::time::Instant` and only
 //! reported, never checked.
 
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
-use chahan::heap::Heap;
 use chahan::recording::Recording;
-use chahan::rng::uniform;
-use chahan::tool::ToolKind;
+use chahan::uniform;
+use chahan::Heap;
+use chahan::ToolKind;
 use chahan::{Container, Model, PanPose, Quat, Simulation, Vec3};
 
 use crate::args::{number_in, CliError, ModelArgs};

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use chahan::spill_boundary::capacity_m3;
+use chahan::capacity_m3;
 use chahan::{PanPose, Quat, Vec3};
 
 use crate::args::{number_in, CliError, ModelArgs};

@@ -50,38 +50,58 @@
 // Per-point stages index several structure-of-arrays buffers with one index.
 #![allow(clippy::needless_range_loop)]
 
-pub mod airborne;
-pub mod container;
-pub mod deformation_surface;
-pub mod existence_probability;
-pub mod free_fall;
-pub mod heap;
-pub mod kinematics;
-pub mod lattice;
-pub mod lattice_only;
-pub mod math;
-pub mod params;
-pub mod pose;
-pub mod recorded_scene;
-pub mod recording;
-pub mod replay;
-pub mod repose_collapse;
-pub mod rng;
-pub mod simulation;
-pub mod sliding;
-pub mod spill_boundary;
-pub mod takeoff;
-pub mod tool;
-pub mod tool_heap;
-pub mod volume_correction;
-pub mod wall_reaction;
+// The pipeline, one folder per part of the model (ARCHITECTURE.md has the table of which file
+// owns which stage and equation). Folders are private: the API is what is re-exported below.
+pub(crate) mod base;
+pub(crate) mod draw;
+pub(crate) mod flow;
+pub(crate) mod heightfield;
+pub(crate) mod io;
+pub(crate) mod motion;
+pub(crate) mod slide;
+pub(crate) mod spill;
+pub(crate) mod tools;
+pub(crate) mod toss;
 
-pub use container::Container;
-pub use lattice::{Lattice, LatticeSpec};
-pub use math::{Quat, Vec3};
-pub use params::{Model, Params};
-pub use pose::PanPose;
-pub use simulation::{Scene, SimConfig, Simulation, StepError, StepStats, Volumes};
+mod simulation;
 
-/// Lattices at least this large run their per-point stages on all cores (feature `parallel`).
+pub use base::math::{Quat, Vec3};
+pub use base::params::{Model, Params};
+/// The seeded, counter-based hash the model draws its random numbers with (the same bits on
+/// every target): `uniform(seed, stream, index)` in [0, 1).
+pub use base::rng::uniform;
+pub use heightfield::container::{Container, ContainerError};
+pub use heightfield::heap::Heap;
+pub use heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
+pub use io::recorded_scene::RecordedScene;
+/// Recordings: the JSON Lines format, its strict parser (`recording::parse`) and writer.
+pub use io::recording;
+/// The one replay loop every target shares (`replay::replay`, `replay::step_count`).
+pub use io::replay;
+pub use motion::kinematics::PanMotion;
+pub use motion::pose::PanPose;
+pub use simulation::{ConfigError, Scene, SimConfig, Simulation, StepError, StepStats, Volumes};
+pub use spill::free_fall::{FreeFall, Particle, Phase};
+pub use spill::spill_boundary::capacity_m3;
+pub use tools::shape::{ToolKind, ToolParams};
+pub use tools::tool::Tool;
+pub use toss::airborne::{Airborne, Column};
+
+/// The stages themselves, for this crate's own tests and benches (feature `internals`, which
+/// its dev-dependencies turn on). Not a stable API.
+#[cfg(feature = "internals")]
+pub mod internals {
+    pub use crate::base::{math, params, rng};
+    pub use crate::draw::{existence_probability, lattice_only};
+    pub use crate::flow::repose_collapse;
+    pub use crate::heightfield::{container, heap, lattice};
+    pub use crate::io::recorded_scene;
+    pub use crate::motion::{kinematics, pose};
+    pub use crate::slide::{deformation_surface, sliding, volume_correction, wall_reaction};
+    pub use crate::spill::{free_fall, spill_boundary};
+    pub use crate::tools::{shape, tool};
+    pub use crate::toss::{airborne, takeoff};
+}
+
+/// Lattices at least this large run the volume correction on all cores (feature `parallel`).
 pub const PARALLEL_THRESHOLD: usize = 50_000;

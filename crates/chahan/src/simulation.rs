@@ -3,27 +3,27 @@
 
 use core::fmt;
 
-use crate::airborne::Airborne;
-use crate::container::{Container, ContainerError};
-use crate::deformation_surface::{self, Surface};
-use crate::existence_probability::{self, DrawSettings};
-use crate::free_fall::{Bodies, FreeFall};
-use crate::heap::Heap;
-use crate::kinematics::{FloorHistory, Kinematics, PanMotion};
-use crate::lattice::{Lattice, LatticeError, LatticeSpec};
-use crate::lattice_only;
-use crate::math::{Quat, Vec3};
-use crate::params::{Model, Params};
-use crate::pose::PanPose;
-use crate::recording::MAX_POSITION_M;
-use crate::repose_collapse;
-use crate::sliding::{self, Sliding};
-use crate::spill_boundary::{self, BoundaryA};
-use crate::takeoff;
-use crate::tool::{ToolKind, ToolParams};
-use crate::tool_heap::{Tool, ToolBodies};
-use crate::volume_correction;
-use crate::wall_reaction;
+use crate::base::math::{Quat, Vec3};
+use crate::base::params::{Model, Params};
+use crate::draw::existence_probability::{self, DrawSettings};
+use crate::draw::lattice_only;
+use crate::flow::repose_collapse;
+use crate::heightfield::container::{Container, ContainerError};
+use crate::heightfield::heap::Heap;
+use crate::heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
+use crate::io::recording::MAX_POSITION_M;
+use crate::motion::kinematics::{FloorHistory, Kinematics, PanMotion};
+use crate::motion::pose::PanPose;
+use crate::slide::deformation_surface::{self, Surface};
+use crate::slide::sliding::{self, Sliding};
+use crate::slide::volume_correction;
+use crate::slide::wall_reaction;
+use crate::spill::free_fall::{Bodies, FreeFall};
+use crate::spill::spill_boundary::{self, BoundaryA};
+use crate::tools::shape::{ToolKind, ToolParams};
+use crate::tools::tool::{Tool, ToolBodies};
+use crate::toss::airborne::Airborne;
+use crate::toss::takeoff;
 
 /// A sleeping pan wakes once either force it rests under changes by more than this fraction
 /// of its magnitude (1e-6: a turn of 6e-5°, far inside the repose collapse's own tolerance of
@@ -375,7 +375,7 @@ impl Simulation {
         self.pan
             .drawn
             .iter_mut()
-            .for_each(|d| *d = crate::heap::UNDECIDED);
+            .for_each(|d| *d = crate::heightfield::heap::UNDECIDED);
         self.plate.height_m.iter_mut().for_each(|f| *f = 0.0);
         self.counter.height_m.iter_mut().for_each(|f| *f = 0.0);
         self.pan.spill_carry_m3.iter_mut().for_each(|c| *c = 0.0);
@@ -778,7 +778,7 @@ impl Simulation {
     }
 
     /// Take-off ([`takeoff`]) at the floor one pose back, then the airborne sheet's exact flight
-    /// through this step ([`crate::airborne`]); keeps the heightfield's target volume in step.
+    /// through this step ([`crate::toss::airborne`]); keeps the heightfield's target volume in step.
     /// Returns [took off m³, mean take-off time s, landed back m³, mean flight time s].
     fn toss_stage(&mut self, dt_s: f64, pose: PanPose) -> [f64; 4] {
         let g = self.config.params.gravity_m_s2;
@@ -897,6 +897,10 @@ impl Simulation {
     pub fn pan(&self) -> &Heap {
         &self.pan
     }
+    /// Centroid of the rice in the pan, pan frame (x, z), m (2.2); the floor's centre if empty.
+    pub fn pan_centroid_m(&self) -> [f64; 2] {
+        deformation_surface::moments(&self.pan.lattice, &self.pan.height_m).centroid_m
+    }
     pub fn plate(&self) -> &Heap {
         &self.plate
     }
@@ -973,15 +977,17 @@ impl Simulation {
                         0.0,
                         old.heap.lattice.z[i],
                     ));
-                    self.free_fall.particles.push(crate::free_fall::Particle {
-                        position_m: w,
-                        velocity_m_s: Vec3::ZERO,
-                        volume_m3: c,
-                        diameter_m: old.heap.lattice.spacing_m,
-                        phase: crate::free_fall::Phase::Flight,
-                        previous_local_m: self.kinematics.motion().pose.to_local(w),
-                        inside_pan: false,
-                    });
+                    self.free_fall
+                        .particles
+                        .push(crate::spill::free_fall::Particle {
+                            position_m: w,
+                            velocity_m_s: Vec3::ZERO,
+                            volume_m3: c,
+                            diameter_m: old.heap.lattice.spacing_m,
+                            phase: crate::spill::free_fall::Phase::Flight,
+                            previous_local_m: self.kinematics.motion().pose.to_local(w),
+                            inside_pan: false,
+                        });
                 }
             }
         }

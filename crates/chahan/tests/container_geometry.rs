@@ -3,7 +3,7 @@
 //! closest point of an edge segment against a brute-force search along the segment. The
 //! closest point is where spilled rice crosses the rim (free_fall.rs).
 
-use chahan::container::{Container, Edge};
+use chahan::internals::container::{Container, Edge};
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol

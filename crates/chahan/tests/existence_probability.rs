@@ -6,9 +6,9 @@
 
 mod common;
 
-use chahan::container::Container;
-use chahan::existence_probability::{self, DrawSettings, REFERENCE_FRAME_S};
-use chahan::heap::{Heap, UNDECIDED};
+use chahan::internals::container::Container;
+use chahan::internals::existence_probability::{self, DrawSettings, REFERENCE_FRAME_S};
+use chahan::internals::heap::{Heap, UNDECIDED};
 use chahan::{Lattice, LatticeSpec, Model, PanPose, Params, Quat, SimConfig, Simulation};
 use common::*;
 

@@ -2,9 +2,9 @@
 //! one is refused naming its field, and the shipped `tilt-to-spill` replayed in its own scene
 //! spills down to the analytic capacity of the pan at 60° (3.9), as its name says.
 
-use chahan::recorded_scene::RecordedScene;
+use chahan::internals::recorded_scene::RecordedScene;
+use chahan::internals::spill_boundary::capacity_m3;
 use chahan::recording::{parse, Recording};
-use chahan::spill_boundary::capacity_m3;
 use chahan::{LatticeSpec, Model, PanPose, SimConfig, Simulation};
 
 const TILT_TO_SPILL: &str = include_str!("../../../recordings/tilt-to-spill.jsonl");

@@ -10,10 +10,10 @@
 
 mod common;
 
-use chahan::free_fall::Phase;
+use chahan::internals::free_fall::Phase;
+use chahan::internals::spill_boundary::capacity_m3;
 use chahan::recording::Recording;
 use chahan::replay::replay;
-use chahan::spill_boundary::capacity_m3;
 use chahan::{LatticeSpec, PanPose, Params, Quat, SimConfig, Simulation, Vec3};
 use common::*;
 

@@ -7,7 +7,7 @@
 
 mod common;
 
-use chahan::spill_boundary::capacity_m3;
+use chahan::internals::spill_boundary::capacity_m3;
 use chahan::{SimConfig, Simulation};
 use common::*;
 

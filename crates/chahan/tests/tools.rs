@@ -4,8 +4,8 @@
 
 mod common;
 
-use chahan::spill_boundary;
-use chahan::tool::{self, ToolKind, ToolParams};
+use chahan::internals::shape::{self, ToolKind, ToolParams};
+use chahan::internals::spill_boundary;
 use chahan::{PanPose, Quat, SimConfig, Simulation, Vec3};
 use common::REST;
 use proptest::prelude::*;
@@ -172,7 +172,7 @@ fn tool_never_holds_rice_inside_itself() {
             |s, t| {
                 let tl = s.tool().unwrap();
                 let pan = s.pan();
-                for (j, lo) in tool::underside(&tl.shape, pan, &tl.pose, &s.motion().pose) {
+                for (j, lo) in shape::underside(&tl.shape, pan, &tl.pose, &s.motion().pose) {
                     let f = pan.height_m[j];
                     assert!(
                         f <= lo.max(0.0) + 1e-12,
@@ -261,10 +261,10 @@ fn pushed_rice_does_not_run_back_through_the_blade() {
 /// pool's flight, finish).
 #[test]
 fn rice_falling_onto_the_tool_lands_on_it() {
-    use chahan::free_fall::{Bodies, FreeFall, Particle, Phase};
-    use chahan::heap::Heap;
-    use chahan::kinematics::Kinematics;
-    use chahan::tool_heap::{Tool, ToolBodies};
+    use chahan::internals::free_fall::{Bodies, FreeFall, Particle, Phase};
+    use chahan::internals::heap::Heap;
+    use chahan::internals::kinematics::Kinematics;
+    use chahan::internals::tool::{Tool, ToolBodies};
     use chahan::{Container, Lattice, LatticeSpec};
     let p = chahan::Params::default();
     let heap = |c: Container, spec: LatticeSpec| {
@@ -692,7 +692,7 @@ proptest! {
             for h in [&sim.pan().height_m, &sim.plate().height_m, &tl.heap.height_m] {
                 prop_assert!(h.iter().all(|f| f.is_finite() && *f >= 0.0), "step {}: bad height", k);
             }
-            for (j, lo) in tool::underside(&tl.shape, sim.pan(), &tl.pose, &sim.motion().pose) {
+            for (j, lo) in shape::underside(&tl.shape, sim.pan(), &tl.pose, &sim.motion().pose) {
                 prop_assert!(sim.pan().height_m[j] <= lo.max(0.0) + 1e-12, "step {}: rice inside the tool at {}", k, j);
             }
         }

@@ -5,7 +5,7 @@
 
 mod common;
 
-use chahan::spill_boundary::{boundary_a, spill_boundary};
+use chahan::internals::spill_boundary::{boundary_a, spill_boundary};
 use chahan::{Container, Lattice, LatticeSpec, PanPose, Quat, SimConfig, Simulation, Vec3};
 use common::REST;
 use std::f64::consts::{FRAC_PI_2, PI};

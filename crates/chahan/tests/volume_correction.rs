@@ -2,10 +2,10 @@
 //! volume `A Σ f` is the target, and every height is scaled by the same ratio `V / V'`, so
 //! the shape of the heap is kept; an empty heap (V' = 0) is left alone, never divided by 0.
 
-use chahan::container::Container;
-use chahan::deformation_surface::Surface;
-use chahan::lattice::{Lattice, LatticeSpec};
-use chahan::volume_correction::{add_and_correct, correct};
+use chahan::internals::container::Container;
+use chahan::internals::deformation_surface::Surface;
+use chahan::internals::lattice::{Lattice, LatticeSpec};
+use chahan::internals::volume_correction::{add_and_correct, correct};
 
 fn lattice() -> Lattice {
     Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 8 }).expect("lattice")
@@ -100,7 +100,7 @@ fn volume_correction_leaves_an_empty_heap_empty() {
 fn volume_correction_keeps_a_height_at_the_snapping_threshold_and_drops_one_below() {
     // Only heights *below* HEIGHT_EPSILON_M are snapped to 0 (no subnormals); with the
     // volume already on target the ratio is exactly 1, so the threshold itself is kept.
-    use chahan::heap::HEIGHT_EPSILON_M;
+    use chahan::internals::heap::HEIGHT_EPSILON_M;
     let l = lattice();
     let mut h = vec![0.01; l.len()];
     h[5] = HEIGHT_EPSILON_M;

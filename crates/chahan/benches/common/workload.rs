@@ -18,15 +18,16 @@
 
 #![allow(dead_code)] // each includer uses a different part
 
-use chahan::deformation_surface::{self, Surface};
-use chahan::existence_probability::{self, DrawSettings};
-use chahan::free_fall::{Bodies, FreeFall};
-use chahan::heap::Heap;
-use chahan::kinematics::PanMotion;
+use chahan::internals::deformation_surface::{self, Surface};
+use chahan::internals::existence_probability::{self, DrawSettings};
+use chahan::internals::free_fall::{Bodies, FreeFall};
+use chahan::internals::heap::Heap;
+use chahan::internals::kinematics::PanMotion;
+use chahan::internals::repose_collapse;
+use chahan::internals::spill_boundary::{self, BoundaryA};
+use chahan::internals::{volume_correction, wall_reaction};
 use chahan::recording::Recording;
-use chahan::repose_collapse;
-use chahan::spill_boundary::{self, BoundaryA};
-use chahan::{replay, volume_correction, wall_reaction};
+use chahan::replay;
 use chahan::{Container, LatticeSpec, PanPose, Params, SimConfig, Simulation, Vec3};
 
 /// Steps per second of the timed windows.

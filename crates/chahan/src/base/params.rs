@@ -69,7 +69,7 @@ pub struct Params {
     /// Convergence of the repose collapse: stop once no slope exceeds `tan θ` by more than this
     /// fraction of `H_m` of height.
     pub collapse_tolerance_fraction: f64,
-    /// Upper bound on relaxation sweeps of [`crate::repose_collapse::collapse`] (the
+    /// Upper bound on relaxation sweeps of [`crate::flow::repose_collapse::collapse`] (the
     /// convergence solve that puts a state at rest at once; the step uses the flow below).
     pub collapse_max_sweeps: u32,
     /// Most Gauss–Seidel sweeps of the push's pile limit in one step
@@ -156,8 +156,8 @@ impl Default for Params {
 
 impl Params {
     /// The rate of the repose collapse's flow for a step of `dt_s` seconds.
-    pub fn flow_rate(&self, dt_s: f64) -> crate::repose_collapse::FlowRate {
-        crate::repose_collapse::FlowRate {
+    pub fn flow_rate(&self, dt_s: f64) -> crate::flow::repose_collapse::FlowRate {
+        crate::flow::repose_collapse::FlowRate {
             dt_s,
             speed_m_s: self.avalanche_speed_m_s,
             depth_m: self.flow_depth_m,

@@ -6,13 +6,13 @@
 //! ([`Sliding::stop_at_wall`]), judged on the whole step after the repose collapse — the rule
 //! that actually stops the rice against a wall in this model (2.11's `a` stays near `T`).
 
-use crate::deformation_surface::{self, GroupMoments, Surface};
-use crate::lattice::Lattice;
-use crate::math::Vec3;
-use crate::params::Params;
-use crate::repose_collapse::CollapseStats;
+use crate::base::math::Vec3;
+use crate::base::params::Params;
+use crate::flow::repose_collapse::CollapseStats;
+use crate::heightfield::lattice::Lattice;
 use crate::simulation::StepStats;
-use crate::wall_reaction;
+use crate::slide::deformation_surface::{self, GroupMoments, Surface};
+use crate::slide::wall_reaction;
 
 /// Piling the push may cause beyond the repose slope, as a slope: absorbs the second-order
 /// hump the half-ellipse itself makes on an open floor.
@@ -231,8 +231,8 @@ pub fn pile_slope(p: &Params, force: Vec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::LatticeSpec;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::LatticeSpec;
 
     fn pan() -> Lattice {
         Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap()
@@ -566,7 +566,7 @@ mod tests {
                         "{at}: {surface:?}"
                     );
                 }
-                crate::volume_correction::add_and_correct(
+                crate::slide::volume_correction::add_and_correct(
                     &l,
                     &mut h,
                     &surface,

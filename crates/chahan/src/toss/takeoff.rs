@@ -2,7 +2,7 @@
 //! it; where the pressing force per unit mass along the floor normal, `P = n·(a − g)`, stops
 //! being positive — the floor accelerates away from the rice faster than gravity — the whole
 //! column of rice over that point leaves the floor with the floor's velocity there (rotation
-//! included) and becomes airborne ([`crate::airborne`]).
+//! included) and becomes airborne ([`crate::toss::airborne`]).
 //!
 //! This is the completely inelastic bouncing ball on a vibrating floor (Mehta & Luck 1990,
 //! "Novel temporal behavior of a nonlinear dynamical system: the completely inelastic bouncing
@@ -18,10 +18,10 @@
 //! there is the floor's, interpolated the same way. The airborne stage then flies it exactly
 //! from that moment, so the take-off phase does not depend on the step rate.
 
-use crate::airborne::{Airborne, Column};
-use crate::heap::Heap;
-use crate::kinematics::FloorSample;
-use crate::math::Vec3;
+use crate::base::math::Vec3;
+use crate::heightfield::heap::Heap;
+use crate::motion::kinematics::FloorSample;
+use crate::toss::airborne::{Airborne, Column};
 
 /// Volume that took off this step, m³, and its volume-weighted mean take-off time, s.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -132,10 +132,10 @@ fn hermite(p0: Vec3, v0: Vec3, p1: Vec3, v1: Vec3, span_s: f64, s: f64) -> (Vec3
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::{Lattice, LatticeSpec};
-    use crate::math::Quat;
-    use crate::pose::PanPose;
+    use crate::base::math::Quat;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
+    use crate::motion::pose::PanPose;
 
     /// A cubic floor motion (per axis), its position and velocity at `t`, world m and m/s.
     fn cubic(t: f64) -> (Vec3, Vec3) {

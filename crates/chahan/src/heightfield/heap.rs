@@ -1,7 +1,7 @@
 //! The rice on one body (pan, plate or counter): its heightfield and what is drawn of it.
 
-use crate::container::Container;
-use crate::lattice::Lattice;
+use crate::heightfield::container::Container;
+use crate::heightfield::lattice::Lattice;
 
 /// Heights below this are snapped to zero, m: keeps f64 heights far from subnormals (which
 /// are slow in WebAssembly) while losing at most floor area × 1e-12 m³ until the next volume

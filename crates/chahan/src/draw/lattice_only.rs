@@ -2,7 +2,7 @@
 //! into the neighbouring point with the most rice, so thin layers vanish — which is why the
 //! middle of the pan shows nothing while the rice slides across it (Fig. 4.3 A).
 
-use crate::lattice::Lattice;
+use crate::heightfield::lattice::Lattice;
 
 /// Moves every height below `H_m` into its highest neighbour (if that one holds as much).
 /// Conserves volume exactly. Returns the volume moved, m³.
@@ -33,8 +33,8 @@ pub fn gather_thin_layers(lattice: &Lattice, height_m: &mut [f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::LatticeSpec;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::LatticeSpec;
 
     #[test]
     fn thin_layers_are_gathered_and_volume_is_kept() {

@@ -3,9 +3,9 @@
 //! particle-conversion boundary `M = K − H_m`, and the spill itself: what stands above `K`
 //! leaves the heightfield, to become free-fall particles.
 
-use crate::container::Container;
-use crate::lattice::Lattice;
-use crate::math::Vec3;
+use crate::base::math::Vec3;
+use crate::heightfield::container::Container;
+use crate::heightfield::lattice::Lattice;
 
 /// Edges whose midpoints lie this close along the force count as equally low (the first one
 /// wins), so that rounding does not flip the lowest rim between two level edges, m²/s².
@@ -22,7 +22,7 @@ pub const MIN_EFFECTIVE_GRAVITY_M_S2: f64 = 1.0;
 /// above the plane. Where the floor does not press the rice (`−F_y ≤ 0`) or the force is too
 /// weak to have a direction ([`MIN_EFFECTIVE_GRAVITY_M_S2`]) there is no heap at rest to spill:
 /// the slope is +∞ (A is off, only B applies), and the rice leaves the floor by take-off
-/// ([`crate::takeoff`]) and the pan only by crossing the rim with a velocity. (Before issue 9 the
+/// ([`crate::toss::takeoff`]) and the pan only by crossing the rim with a velocity. (Before issue 9 the
 /// slope went to −∞ there and the whole serving spilled over edge 0 in one step.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoundaryA {
@@ -239,7 +239,7 @@ mod tests {
 
     #[test]
     fn rice_above_k_drains_first_where_the_lowest_rim_is_nearest_whichever_side_it_is_on() {
-        use crate::lattice::LatticeSpec;
+        use crate::heightfield::lattice::LatticeSpec;
         let tray = Container::square_tray(); // ±0.15 m
         let lattice = Lattice::new(&tray, LatticeSpec::Square { spacing_m: 0.01 }).unwrap();
         let (u, dt, excess) = (0.15, 1.0 / 120.0, 0.01);
@@ -313,7 +313,11 @@ mod tests {
         let b = height_b(0.03, theta.tan(), 0.064);
         assert!((b - (0.03 * 0.7002075382097097 + 0.064)).abs() < 1e-12);
         let pan = Container::round_pan();
-        let l = Lattice::new(&pan, crate::lattice::LatticeSpec::Ring { rings: 10 }).unwrap();
+        let l = Lattice::new(
+            &pan,
+            crate::heightfield::lattice::LatticeSpec::Ring { rings: 10 },
+        )
+        .unwrap();
         let mut k = vec![0.0; l.len()];
         let a = boundary_a(&pan, tilted(10.0), theta);
         spill_boundary(&pan, &l, &a, theta, &mut k);
@@ -334,7 +338,7 @@ mod tests {
     fn spill_removes_only_what_stands_above_k() {
         let l = Lattice::new(
             &Container::round_pan(),
-            crate::lattice::LatticeSpec::Ring { rings: 4 },
+            crate::heightfield::lattice::LatticeSpec::Ring { rings: 4 },
         )
         .unwrap();
         let mut h = vec![0.05; l.len()];
@@ -353,7 +357,11 @@ mod tests {
     #[test]
     fn drain_follows_its_exact_solution_at_any_step_and_ends() {
         let pan = Container::round_pan();
-        let l = Lattice::new(&pan, crate::lattice::LatticeSpec::Ring { rings: 10 }).unwrap();
+        let l = Lattice::new(
+            &pan,
+            crate::heightfield::lattice::LatticeSpec::Ring { rings: 10 },
+        )
+        .unwrap();
         let a = boundary_a(&pan, tilted(60.0), 35f64.to_radians());
         let rim = pan.edges()[a.lowest_edge].midpoint();
         let (u, e0, k) = (0.15, 0.01, 0.02);

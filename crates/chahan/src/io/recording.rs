@@ -7,7 +7,7 @@
 //! ```
 //!
 //! (`description` and `hz` are optional; so is `scene`, the scene the recording was made in,
-//! see [`crate::recorded_scene`]). Every further line is one sample:
+//! see [`crate::io::recorded_scene`]). Every further line is one sample:
 //!
 //! ```text
 //! {"t":0.016667,"p":[0,0.15,0],"q":[0,0,0,1]}
@@ -31,10 +31,10 @@ use core::fmt;
 
 use serde_json::{Map, Value};
 
-use crate::math::{Quat, Vec3};
-use crate::pose::PanPose;
-use crate::recorded_scene::RecordedScene;
-use crate::tool::ToolKind;
+use crate::base::math::{Quat, Vec3};
+use crate::io::recorded_scene::RecordedScene;
+use crate::motion::pose::PanPose;
+use crate::tools::shape::ToolKind;
 
 /// The header's `format` value.
 pub const FORMAT: &str = "chahan-recording";

@@ -7,9 +7,9 @@
 //! to come to rest, at a fixed cost per step. [`collapse`] (Gauss–Seidel sweeps to
 //! convergence) remains to put a state at rest at once, e.g. to prepare a benchmark window.
 
-use crate::heap::HEIGHT_EPSILON_M;
-use crate::lattice::Lattice;
-use crate::math::Vec3;
+use crate::base::math::Vec3;
+use crate::heightfield::heap::HEIGHT_EPSILON_M;
+use crate::heightfield::lattice::Lattice;
 
 /// Outcome of one collapse.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -58,7 +58,7 @@ const PAIR_RELAXATION: f64 = 6.0;
 
 /// How fast the rice flows (see [`flow`]): the inputs of the rate, each from [`Params`].
 ///
-/// [`Params`]: crate::params::Params
+/// [`Params`]: crate::base::params::Params
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlowRate {
     /// Time the flow covers, s (the step).
@@ -570,8 +570,8 @@ fn non_negative(x: f64) -> f64 {
 /// sleeps (`heap.disturbed` false) once a step moved nothing, and wakes when rice lands
 /// (`Heap::deposit`).
 pub fn settle_landed(
-    heap: &mut crate::heap::Heap,
-    params: &crate::params::Params,
+    heap: &mut crate::heightfield::heap::Heap,
+    params: &crate::base::params::Params,
     dt_s: f64,
     scratch: &mut FlowScratch,
 ) {
@@ -635,8 +635,8 @@ fn limit_root(a: f64, c: f64, sin2: f64, d2: f64, u: f64, sign: f64) -> Option<f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::LatticeSpec;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::LatticeSpec;
 
     #[test]
     fn pile_limit_holds_a_pushed_bank_while_the_floor_presses_and_not_with_the_pan_on_its_side() {
@@ -710,7 +710,7 @@ mod tests {
         let down = Vec3::new(0.0, -9.81, 0.0);
         let theta = 35f64.to_radians();
         let tol = 1e-6;
-        let p = crate::params::Params::default();
+        let p = crate::base::params::Params::default();
         let rate = p.flow_rate(1.0 / 120.0);
         let mut scratch = FlowScratch::default();
         let s = flow(
@@ -786,7 +786,7 @@ mod tests {
             .unwrap();
         h[start] = 0.3;
         let v0: f64 = h.iter().sum();
-        let p = crate::params::Params::default();
+        let p = crate::base::params::Params::default();
         let mut scratch = FlowScratch::default();
         for _ in 0..360 {
             flow(

@@ -13,8 +13,8 @@
 //! `|f_t − f_(t−1)|` is taken per 1/60 s (the thesis's frame), so the look does not depend
 //! on the step rate.
 
-use crate::heap::{Heap, UNDECIDED};
-use crate::rng;
+use crate::base::rng;
+use crate::heightfield::heap::{Heap, UNDECIDED};
 
 /// Step-rate-independent reference frame time for 3.1, s.
 pub const REFERENCE_FRAME_S: f64 = 1.0 / 60.0;
@@ -98,8 +98,8 @@ pub fn draw_mesh_only(heap: &mut Heap) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     fn heap() -> Heap {
         let pan = Container::round_pan();

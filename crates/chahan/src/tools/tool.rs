@@ -12,16 +12,16 @@
 //! dome — stamped onto the body below, whose landed rice from then on settles at the packed
 //! angle (cooked rice landing on a packed mound sticks to it).
 
-use crate::existence_probability::{self, DrawSettings};
-use crate::free_fall::{Bodies, FreeFall, Phase};
-use crate::heap::Heap;
-use crate::kinematics::{Kinematics, PanMotion};
-use crate::math::Vec3;
-use crate::params::Params;
-use crate::pose::PanPose;
-use crate::repose_collapse;
-use crate::spill_boundary;
-use crate::tool::{self, ToolKind, ToolParams, ToolShape, Transfer};
+use crate::base::math::Vec3;
+use crate::base::params::Params;
+use crate::draw::existence_probability::{self, DrawSettings};
+use crate::flow::repose_collapse;
+use crate::heightfield::heap::Heap;
+use crate::motion::kinematics::{Kinematics, PanMotion};
+use crate::motion::pose::PanPose;
+use crate::spill::free_fall::{Bodies, FreeFall, Phase};
+use crate::spill::spill_boundary;
+use crate::tools::shape::{self, ToolKind, ToolParams, ToolShape, Transfer};
 
 /// Stream offset of the tool's random draws (the pan, plate and counter use 4k + 0..3).
 const TOOL_STREAM: u64 = 1 << 62;
@@ -73,7 +73,7 @@ pub struct Tool {
     /// Buffers of the flow on the tool's heap.
     flow: repose_collapse::FlowScratch,
     /// The tool over the pan's lattice as the collapse's ceiling (from the footprint of
-    /// [`Tool::enter`]'s push, `tool::displace`); empty while it covers no pan point.
+    /// [`Tool::enter`]'s push, `shape::displace`); empty while it covers no pan point.
     pan_ceiling_m: Vec<f64>,
     /// Whether the tool has had its first step: the pose it was taken up at is only requested,
     /// and the clamp may move it (out of the wall, off the floor) before it is anywhere.
@@ -101,7 +101,7 @@ impl Tool {
         pan_pose: PanPose,
         plate_pose: PanPose,
     ) -> Tool {
-        let heap = tool::heap_for(kind, &params);
+        let heap = shape::heap_for(kind, &params);
         let kinematics = Kinematics::at_rest(pose, sim.gravity_m_s2);
         let n = heap.lattice.len();
         Tool {
@@ -179,7 +179,7 @@ impl Tool {
     /// change of the pan's heightfield volume, m³.
     pub fn enter(&mut self, dt_s: f64, mut b: ToolBodies<'_>, sim: &Params) -> f64 {
         self.stats = ToolStats::default();
-        let (pose, clamped) = tool::clamp_pose(
+        let (pose, clamped) = shape::clamp_pose(
             &self.shape,
             self.requested,
             &b.pan.container,
@@ -215,12 +215,12 @@ impl Tool {
         self.stats.scooped_m3 = t.0.scooped_m3 + t.1.scooped_m3;
         let mut pan_delta = -t.0.scooped_m3;
         // The packed block goes when the ladle is turned over.
-        if self.kind() == ToolKind::Ladle && tool::tilt_rad(&pose) > self.params.release_tilt_rad {
+        if self.kind() == ToolKind::Ladle && shape::tilt_rad(&pose) > self.params.release_tilt_rad {
             pan_delta += self.release(&mut b);
         }
         let step = (pose.position_m - self.previous_pose.position_m).length()
             + 0.1 * (1.0 - pose.orientation.dot(self.previous_pose.orientation).abs());
-        if step > tool::STILL_DISPLACEMENT_M {
+        if step > shape::STILL_DISPLACEMENT_M {
             self.moved_from = (self.previous_pose, self.previous_pan_pose);
         }
         self.previous_pose = pose;
@@ -286,7 +286,7 @@ impl Tool {
         let theta = self.repose_angle_rad(sim);
         // The pass after the landing only pushes: what landed on a point the tool covers fell
         // off its edge (or through it), and taking it up again would send it round once more.
-        let carry_ok = !still && tool::tilt_rad(&self.pose) < theta;
+        let carry_ok = !still && shape::tilt_rad(&self.pose) < theta;
         let before = if still {
             self.moved_from.0
         } else {
@@ -302,7 +302,7 @@ impl Tool {
         } else {
             self.previous_plate_pose
         };
-        let t = tool::displace(
+        let t = shape::displace(
             &self.shape,
             b.pan,
             &self.pose,
@@ -315,7 +315,7 @@ impl Tool {
             // The pass before the collapse leaves the tool's footprint as its ceiling.
             (!still).then_some(&mut self.pan_ceiling_m),
         );
-        let u = tool::displace(
+        let u = shape::displace(
             &self.shape,
             b.plate,
             &self.pose,
@@ -561,7 +561,7 @@ impl Tool {
             .pose
             .to_world(Vec3::new(0.0, 0.5 * self.params.bowl_depth_m, 0.0));
         let a = self.params.bowl_radius_m;
-        let r_s = tool::sphere_radius(a, self.params.bowl_depth_m);
+        let r_s = shape::sphere_radius(a, self.params.bowl_depth_m);
         let d = self.params.bowl_depth_m;
         // The bowl's inside, turned over: thickness d − y_bowl(r) at radius r.
         let profile = |r2: f64| -> f64 {
@@ -619,9 +619,9 @@ pub fn stamp(heap: &mut Heap, x: f64, z: f64, volume_m3: f64, profile: impl Fn(f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::{Lattice, LatticeSpec};
-    use crate::math::Quat;
+    use crate::base::math::Quat;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     fn heap(c: Container, spec: LatticeSpec) -> Heap {
         let l = Lattice::new(&c, spec).unwrap();
@@ -782,7 +782,7 @@ mod tests {
         let v = t.heap.volume_m3();
         assert_eq!(t.volume_m3(), v);
         t.heap.spill_carry_m3[0] = 1e-7;
-        t.fall.particles.push(crate::free_fall::Particle {
+        t.fall.particles.push(crate::spill::free_fall::Particle {
             position_m: Vec3::ZERO,
             velocity_m_s: Vec3::ZERO,
             volume_m3: 2e-7,
@@ -819,8 +819,8 @@ mod tests {
         assert_eq!(ceiling.height_m, &[0.01, f64::INFINITY, 0.02]);
     }
 
-    fn particle(at: Vec3, v: Vec3, phase: Phase) -> crate::free_fall::Particle {
-        crate::free_fall::Particle {
+    fn particle(at: Vec3, v: Vec3, phase: Phase) -> crate::spill::free_fall::Particle {
+        crate::spill::free_fall::Particle {
             position_m: at,
             velocity_m_s: v,
             volume_m3: 1e-7,

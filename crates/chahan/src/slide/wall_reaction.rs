@@ -1,7 +1,7 @@
 //! Wall reaction (2.6–2.11): how much of the push the wall the rice is pressed into takes,
 //! and from it the semi-major radius `a` of the deformation surface.
 
-use crate::lattice::Lattice;
+use crate::heightfield::lattice::Lattice;
 
 /// The thesis model's reading (model.md §7.1): only the contact the force pushes into counts,
 /// `|N'_s| = T · Σ_wall f A max(0, n̂ · Ŝ)`; here normalised by the group's volume and scaled
@@ -75,8 +75,8 @@ pub fn semi_major_radius(reach_m: f64, reaction_m: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     fn pan() -> Lattice {
         Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap()

@@ -5,14 +5,14 @@
 //! its floor and inside its walls until it leaves over the rim. Particles land on the plate or
 //! the counter, whose heightfields take their volume; nothing is ever deleted.
 
-use crate::container::Container;
-use crate::existence_probability::REFERENCE_FRAME_S;
-use crate::heap::Heap;
-use crate::kinematics::PanMotion;
-use crate::math::Vec3;
-use crate::pose::PanPose;
-use crate::rng;
-use crate::spill_boundary::{height_a, height_b, BoundaryA};
+use crate::base::math::Vec3;
+use crate::base::rng;
+use crate::draw::existence_probability::REFERENCE_FRAME_S;
+use crate::heightfield::container::Container;
+use crate::heightfield::heap::Heap;
+use crate::motion::kinematics::PanMotion;
+use crate::motion::pose::PanPose;
+use crate::spill::spill_boundary::{height_a, height_b, BoundaryA};
 
 /// A point's carry that grows by less than this fraction of a particle per
 /// [`REFERENCE_FRAME_S`] has stopped spilling: its last fraction of a particle is let go (or

@@ -8,7 +8,7 @@
 //! scale with the time step), and no further than the rice's angle of repose lets it pile up
 //! against a wall (see [`plan`]).
 
-use crate::lattice::Lattice;
+use crate::heightfield::lattice::Lattice;
 
 /// Bisection steps [`plan`] takes to find the largest allowed `b`: 2⁻⁴⁰ ≈ 1e-12 of the
 /// wanted height, far below a rounding of the heights it adds.
@@ -162,7 +162,7 @@ pub fn effect(group: &GroupMoments, sm: &SurfaceMoments, s: &Surface, b: f64) ->
 /// Chooses `b` for the thesis model: the height that moves the centroid by `target_shift_m`,
 /// reduced (by bisection on the closed form of [`effect`]) until the group piles up no more
 /// than `pile_slope` × V × shift — the slope the caller lets it pile at against the wall
-/// (`crate::sliding::pile_slope`: `tan(β − θ)` for a tilt `β` past the angle of repose `θ`;
+/// (`crate::slide::sliding::pile_slope`: `tan(β − θ)` for a tilt `β` past the angle of repose `θ`;
 /// below it not ~0 but `(tan β − μ_k) × pile_fraction`, the drive left after kinetic
 /// friction; plus `PILE_SLACK` in both). Returns `(b, λ)` with `λ` ∈ [0, 1] the fraction of
 /// the wanted motion this height-moment cap allowed.
@@ -217,8 +217,8 @@ pub fn plan(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::LatticeSpec;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::LatticeSpec;
 
     fn pan() -> Lattice {
         Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap()

@@ -1,7 +1,7 @@
 //! Replaying a recording: the one loop the CLI, the WebAssembly module and the tests share,
 //! so that a seed and a recording give the same bits on every target.
 
-use crate::recording::Recording;
+use crate::io::recording::Recording;
 use crate::simulation::{Simulation, StepError};
 
 /// Number of fixed steps of `1/hz` that cover the recording.
@@ -103,8 +103,8 @@ impl RimSpread {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::{Quat, Vec3};
-    use crate::pose::PanPose;
+    use crate::base::math::{Quat, Vec3};
+    use crate::motion::pose::PanPose;
     use crate::simulation::SimConfig;
 
     /// Crossings spread evenly over ±10° of a rim of radius 0.1 m (and across the ±180°

@@ -7,7 +7,7 @@
 //! normals, the neighbour pairs the repose collapse relaxes, and a triangulation for drawing.
 //! Model code reads only these arrays, so it does not depend on which lattice it is given.
 
-use crate::container::Container;
+use crate::heightfield::container::Container;
 use core::fmt;
 
 /// Which lattice to lay over a floor.

@@ -40,10 +40,10 @@
 //! the tool's heap (`Tool::catch`). Limits: the handle and the blade's underside let particles
 //! through; the tool does not push the pan (one-way coupling, no forces on the hand).
 
-use crate::container::Container;
-use crate::heap::Heap;
-use crate::math::Vec3;
-use crate::pose::PanPose;
+use crate::base::math::Vec3;
+use crate::heightfield::container::Container;
+use crate::heightfield::heap::Heap;
+use crate::motion::pose::PanPose;
 
 /// Spacing of the sample points on the tool's surfaces, m: well below the finest lattice
 /// spacing the app uses (≈ 5 mm), so a blade held edge-on still marks a connected row of points.
@@ -246,7 +246,7 @@ pub fn sphere_radius(a: f64, d: f64) -> f64 {
 
 /// The container and lattice of the heap a tool carries (tool frame).
 pub fn heap_for(kind: ToolKind, p: &ToolParams) -> Heap {
-    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
     let (c, spec) = match kind {
         // The blade is flat with no lip (K_S = 0): boundary B alone holds the rice on it.
         ToolKind::Spatula => (
@@ -444,7 +444,12 @@ fn footprint(
 /// nearer neighbour is the nearest of all, so this is `Lattice::nearest` — tested against it —
 /// at the cost of the few steps from a nearby start, where the grid search looks at a 5 × 5
 /// block of cells.
-pub fn walk_to_nearest(l: &crate::lattice::Lattice, start: usize, x: f64, z: f64) -> usize {
+pub fn walk_to_nearest(
+    l: &crate::heightfield::lattice::Lattice,
+    start: usize,
+    x: f64,
+    z: f64,
+) -> usize {
     let d2 = |i: usize| {
         let (dx, dz) = (l.x[i] - x, l.z[i] - z);
         dx * dx + dz * dz
@@ -685,6 +690,7 @@ fn spread_to_free_neighbours(body: &mut Heap, start: usize, volume_m3: f64, room
     rest
 }
 
+#[cfg(any(test, feature = "internals"))]
 /// Lowest point of the tool over each body point it covers, for tests: `(point, lo)` pairs.
 pub fn underside(
     shape: &ToolShape,
@@ -706,7 +712,7 @@ pub fn tilt_rad(pose: &PanPose) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::{Lattice, LatticeSpec};
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     /// The footprint's walk finds what the grid search finds, from any start, on every lattice
     /// a tool meets: the pan's rings and squares, the blade's and the bowl's own.
@@ -737,12 +743,12 @@ mod tests {
                 .fold(0.0, f64::max);
             let mut checked = 0;
             for i in 0..4000u64 {
-                let u = |s: u64| crate::rng::uniform(n as u64, s, i) * 2.0 - 1.0;
+                let u = |s: u64| crate::base::rng::uniform(n as u64, s, i) * 2.0 - 1.0;
                 let (x, z) = (r * u(0), r * u(1));
                 if !c.contains(x, z) {
                     continue;
                 }
-                let start = (crate::rng::uniform(n as u64, 2, i) * l.len() as f64) as usize;
+                let start = (crate::base::rng::uniform(n as u64, 2, i) * l.len() as f64) as usize;
                 assert_eq!(
                     walk_to_nearest(l, start.min(l.len() - 1), x, z),
                     l.nearest(x, z),

@@ -1,13 +1,13 @@
 //! Volume correction (2.16, 2.17): after the deformation surface is added, every height is
 //! rescaled so that the group keeps the volume it had: `f' = (V / V') f`.
 
-use crate::deformation_surface::Surface;
-use crate::heap::HEIGHT_EPSILON_M;
-use crate::lattice::Lattice;
+use crate::heightfield::heap::HEIGHT_EPSILON_M;
+use crate::heightfield::lattice::Lattice;
+use crate::slide::deformation_surface::Surface;
 
 /// Adds `b · Y` (2.15) at every point and rescales so that the area-weighted volume is
 /// `target_volume_m3` (2.16, 2.17), in one pass. `added_volume_m3` is `A Σ b Y`, known from
-/// [`crate::deformation_surface::surface_moments`]. Heights that fall below
+/// [`crate::slide::deformation_surface::surface_moments`]. Heights that fall below
 /// [`HEIGHT_EPSILON_M`] are snapped to zero (no subnormals).
 pub fn add_and_correct(
     lattice: &Lattice,
@@ -49,6 +49,7 @@ pub fn add_and_correct(
         .for_each(|(i, f)| apply(i, f));
 }
 
+#[cfg(any(test, feature = "internals"))]
 /// Rescales the heights so that their area-weighted volume is exactly `target_volume_m3`
 /// (2.17 with no surface), e.g. after rounding.
 pub fn correct(lattice: &Lattice, height_m: &mut [f64], target_volume_m3: f64) {
@@ -60,9 +61,9 @@ pub fn correct(lattice: &Lattice, height_m: &mut [f64], target_volume_m3: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::deformation_surface::{surface_moments, Surface};
-    use crate::lattice::LatticeSpec;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::LatticeSpec;
+    use crate::slide::deformation_surface::{surface_moments, Surface};
 
     #[test]
     fn volume_correction_keeps_v_exactly() {

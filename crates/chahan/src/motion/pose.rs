@@ -1,6 +1,6 @@
 //! The pan's pose: where the pan-local frame sits in the world.
 
-use crate::math::{Quat, Vec3};
+use crate::base::math::{Quat, Vec3};
 
 /// The pan's pose in the world frame (y up, m).
 ///

@@ -6,8 +6,8 @@
 //! `Params::kinematics_filter_s`, so that the same motion sampled at 60, 120 or 240 Hz gives
 //! the same force (an unfiltered second difference of sampled poses grows with the rate).
 
-use crate::math::{Quat, Vec3};
-use crate::pose::PanPose;
+use crate::base::math::{Quat, Vec3};
+use crate::motion::pose::PanPose;
 use std::collections::VecDeque;
 
 /// Filtered velocities and accelerations below this (in SI units) are flushed to 0: far below

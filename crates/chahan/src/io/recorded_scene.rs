@@ -12,9 +12,9 @@
 
 use serde_json::{Map, Value};
 
-use crate::container::Container;
-use crate::lattice::LatticeSpec;
-use crate::params::Model;
+use crate::base::params::Model;
+use crate::heightfield::container::Container;
+use crate::heightfield::lattice::LatticeSpec;
 use crate::simulation::SimConfig;
 
 /// Limits of a scene's step rate, Hz: the CLI's `--hz` range.

@@ -1,5 +1,5 @@
 //! Airborne rice (issue 9, thesis ch. 5 "舞い上がり"): the columns of the heightfield that took off
-//! ([`crate::takeoff`]) fly as a sheet and land back.
+//! ([`crate::toss::takeoff`]) fly as a sheet and land back.
 //!
 //! Representation. Each lattice column that leaves the floor keeps its identity: its volume
 //! `A_cell f`, its height `f`, and its launch state (world position of its base, world velocity,
@@ -15,16 +15,16 @@
 //! Landing. A column lands where its base meets the pan's rice (or floor) below it, found by
 //! bisection in time within the step on the pan's interpolated pose; its volume is deposited
 //! at the lattice point under it, exactly (`Heap::deposit`). A column that leaves the floor's
-//! footprint is handed to the free-fall particles ([`crate::free_fall`]) with its exact state:
+//! footprint is handed to the free-fall particles ([`crate::spill::free_fall`]) with its exact state:
 //! over the rim it is outside the pan and lands on the plate or the counter (or back in the
 //! pan over the rim); below the rim it met the wall from inside and stays in the pan. So rice
 //! leaves the pan only by crossing the rim with a velocity.
 
-use crate::free_fall::{FreeFall, Particle, Phase};
-use crate::heap::Heap;
-use crate::math::Vec3;
-use crate::pose::PanPose;
-use crate::rng;
+use crate::base::math::Vec3;
+use crate::base::rng;
+use crate::heightfield::heap::Heap;
+use crate::motion::pose::PanPose;
+use crate::spill::free_fall::{FreeFall, Particle, Phase};
 
 /// A column flying this far above the floor (pan frame) can no longer be caught: it becomes a
 /// free-fall particle, m.
@@ -35,7 +35,7 @@ pub const MAX_CATCH_HEIGHT_M: f64 = 3.0;
 /// steps must not count as a landing; and a caller's motion is often piecewise linear between
 /// its samples (a 120 Hz recording replayed at 240 Hz, the app's tracked hand over a frame's
 /// steps), whose chord runs above the smooth motion by up to `a τ²/8` — 1 mm at 3 g and
-/// τ = 1/60 s ([`crate::kinematics::FLOOR_DIFFERENCE_SPAN_S`]) — and would catch the rice
+/// τ = 1/60 s ([`crate::motion::kinematics::FLOOR_DIFFERENCE_SPAN_S`]) — and would catch the rice
 /// between samples just after it left. A landing is still timed where the base meets the rice.
 pub const LANDING_SLOP_M: f64 = 1e-3;
 /// Bisection steps for the landing time within a step: 2⁻⁴⁰ of a step.
@@ -373,9 +373,9 @@ fn hand_over(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::container::Container;
-    use crate::lattice::{Lattice, LatticeSpec};
-    use crate::math::Quat;
+    use crate::base::math::Quat;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     const G: f64 = 9.81;
     const DT: f64 = 1.0 / 120.0;

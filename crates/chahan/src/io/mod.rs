@@ -1,0 +1,6 @@
+//! Recordings (JSON Lines), the scene in their header, and the one replay loop every target
+//! shares.
+
+pub mod recorded_scene;
+pub mod recording;
+pub mod replay;
