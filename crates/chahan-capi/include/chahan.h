@@ -171,6 +171,12 @@ uint32_t chahan_recording_description_len(const ChahanRecording *rec);
 const char *chahan_recording_scene_json(const ChahanRecording *rec);
 uint32_t chahan_recording_scene_json_len(const ChahanRecording *rec);
 
+/* ---- The model's heightfield (issue 21, the Python package) ---- */
+/* Heights of a body's heightfield, m: 1 double per lattice point (chahan_sim_lattice_xz's
+ * order), the model's own state, where chahan_sim_mesh_height gives the f32 heights to draw.
+ * NULL for an unknown body. Valid until the next call that changes the simulation. */
+const double *chahan_sim_heights(const ChahanSim *sim, uint32_t body);
+
 #ifdef __cplusplus
 }
 #endif

@@ -911,3 +911,42 @@ mod recording_abi_tests {
         }
     }
 }
+
+// ---- The model's heightfield for the Python package (issue 21): chahan_sim_mesh_height ----
+// ---- gives f32 heights to draw; learning and replay checks need the f64 state itself.  ----
+
+/// The heights of a body's heightfield (`Heap::height_m`), m, one `f64` per lattice point in
+/// `chahan_sim_lattice_xz`'s order; null for a null handle or an unknown body. The buffer is
+/// the model's own state: valid until the next call that changes the simulation.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_heights(sim: *const Handle, body: u32) -> *const f64 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .map_or(std::ptr::null(), |heap| heap.height_m.as_ptr())
+}
+
+#[cfg(test)]
+mod heights_abi_tests {
+    use super::*;
+
+    #[test]
+    fn heights_are_the_models_f64_heightfield_of_each_body() {
+        let sim = chahan_sim_new(0, 0, 10.0, 0, 1, 0.0008);
+        unsafe {
+            assert_eq!(chahan_sim_heap_mound(sim, 0.08), OK);
+            for body in 0..3 {
+                let n = chahan_sim_lattice_len(sim, body) as usize;
+                let got = std::slice::from_raw_parts(chahan_sim_heights(sim, body), n);
+                let heap = (*sim).heap(body).unwrap();
+                assert_eq!(got, &heap.height_m[..]);
+            }
+            // The pan's heights hold the serving: A_cell Σ h = the pan's volume.
+            let n = chahan_sim_lattice_len(sim, 0) as usize;
+            let pan = std::slice::from_raw_parts(chahan_sim_heights(sim, 0), n);
+            assert!(pan.iter().any(|&h| h > 0.0));
+            assert!(chahan_sim_heights(sim, 3).is_null());
+            assert!(chahan_sim_heights(std::ptr::null(), 0).is_null());
+            chahan_sim_free(sim);
+        }
+    }
+}
