@@ -71,8 +71,8 @@ class PanEnv(gym.Env):
 
     Observations (a Dict, float32): ``heights`` the pan's heightfield, m, one per lattice
     point (``PanEnv.lattice_xz`` gives where); ``volumes`` the shares of the serving in the
-    pan, the air, on the plate, the counter and the tool; ``pan`` its position (m), tilts
-    (rad), tilt rates (rad/s) and speeds (m/s); with a tool, ``tool`` its position (m) and
+    pan, the air, on the plate, the counter and the tool; ``pan`` its x and y (m; z stays 0),
+    tilts towards +x and +z (rad), their rates (rad/s), lift and toss speeds (m/s); with a tool, ``tool`` its position (m) and
     pitch (rad). Ingredient and heat maps join when the model has those fields.
 
     ``task``: 'serve' (onto the plate) or 'toss' (without losing rice); see ``chahan.envs.tasks``.
