@@ -5,6 +5,7 @@ The binding is ctypes over the C ABI: no CPython extension module, hence a wheel
 py3-none-<platform> that serves every CPython >= 3.9 (what abi3 gives a compiled extension).
 """
 
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -24,12 +25,12 @@ HERE = Path(__file__).resolve().parent
 WORKSPACE = HERE.parent
 
 
-def library_file_name() -> str:
-    if sys.platform == "darwin":
-        return "libchahan.dylib"
-    if sys.platform == "win32":
-        return "chahan.dll"
-    return "libchahan.so"
+def _library_file_name() -> str:
+    # From the package's own module, loaded by path: importing chahan would load the library.
+    spec = importlib.util.spec_from_file_location("_library_name", HERE / "src" / "chahan" / "_library_name.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.library_file_name()
 
 
 class BuildWithCargo(build_py):
@@ -45,8 +46,8 @@ class BuildWithCargo(build_py):
             [cargo, "build", "--release", "-p", "chahan-capi", "--manifest-path", str(WORKSPACE / "Cargo.toml")],
             env={**os.environ, "CARGO_TARGET_DIR": str(target)},
         )
-        built = target / "release" / library_file_name()
-        destination = Path(self.build_lib) / "chahan" / library_file_name()
+        built = target / "release" / _library_file_name()
+        destination = Path(self.build_lib) / "chahan" / _library_file_name()
         destination.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(built, destination)
 

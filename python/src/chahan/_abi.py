@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import ctypes
 import os
-import sys
 from ctypes import POINTER, c_char_p, c_double, c_float, c_int32, c_uint32, c_void_p
 from pathlib import Path
+
+from ._library_name import library_file_name
 
 OK = 0
 E_INVALID_ARGUMENT = -1
@@ -27,14 +28,6 @@ RECORDING_STRIDE_TOOL = 15
 
 #: The ABI version this binding was written against (chahan.h, CHAHAN_ABI_VERSION).
 ABI_VERSION = 1
-
-
-def library_file_name() -> str:
-    if sys.platform == "darwin":
-        return "libchahan.dylib"
-    if sys.platform == "win32":
-        return "chahan.dll"
-    return "libchahan.so"
 
 
 def _library_path() -> Path:
