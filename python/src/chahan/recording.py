@@ -10,7 +10,6 @@ same poses, bit for bit, as ``chahan replay``.
 from __future__ import annotations
 
 import bisect
-import ctypes
 import json
 import math
 from dataclasses import dataclass, field

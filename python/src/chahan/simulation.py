@@ -96,7 +96,8 @@ def _body(body) -> int:
 def _view(pointer, count: int, ctype, shape) -> np.ndarray:
     """A read-only NumPy view of ``count`` elements at ``pointer`` (an empty array for none)."""
     if count == 0 or not pointer:
-        return np.zeros(shape if count == 0 else (0,), dtype=np.ctypeslib.as_ctypes_type(ctype) if False else _DTYPES[ctype])
+        # Nothing to view (no particles, no tool): an empty array of the same kind.
+        return np.zeros((0,) + tuple(shape[1:]), dtype=_DTYPES[ctype])
     array = np.ctypeslib.as_array(ctypes.cast(pointer, ctypes.POINTER(ctype)), shape=(count,)).reshape(shape)
     array.setflags(write=False)
     return array
