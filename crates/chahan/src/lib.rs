@@ -28,24 +28,36 @@
 //! - **Particles** in render buffers are 4 `f32` each: x, y, z, diameter (m).
 //!
 //! ## Stages, in the order [`Simulation::step`] calls them
-//! 1. [`takeoff`] lifts the columns the floor no longer presses and [`airborne`] flies them
-//!    ballistically until they land back in the pan or leave over the rim (issue 9).
-//! 2. [`kinematics`] — pan pose → force per unit mass in the pan frame.
-//! 3. [`deformation_surface`] with [`sliding`] (the default model's sliding, 2.12 as we read it)
-//!    and [`wall_reaction`] — centroid, direction, `a`, `b`.
-//! 4. [`volume_correction`] — add the surface, rescale to the same volume.
-//! 5. [`spill_boundary`] — boundaries A, B, K (before the collapse, which pours over K).
-//! 6. [`tool`] and [`tool_heap`] — the tool's push and scoop.
-//! 7. [`repose_collapse`] — no slope steeper than the angle of repose (extension); then
-//!    [`sliding::Sliding::stop_at_wall`] judges whether the rice rests against the wall.
-//! 8. [`spill_boundary`] — the spill (3.10–3.12); [`free_fall`] — spilled rice as ballistic
-//!    particles, landing on the plate or counter.
-//! 9. [`tool_heap`] — the tool's own heap spills; [`repose_collapse`] settles the landed rice.
-//! 10. [`existence_probability`] — what is drawn as mesh and what as particles.
+//! One folder per part of the pipeline; thesis equation numbers in brackets.
+//! 1. `toss/takeoff.rs` lifts the columns the floor no longer presses and `toss/airborne.rs`
+//!    flies them ballistically until they land back in the pan or leave over the rim.
+//! 2. `motion/kinematics.rs` — pan pose → force per unit mass in the pan frame [§2.1, 4.1].
+//! 3. `slide/deformation_surface.rs` with `slide/sliding.rs` (the default model's sliding, 2.12
+//!    as we read it) and `slide/wall_reaction.rs` — centroid, direction, `a`, `b` [2.2–2.15].
+//! 4. `slide/volume_correction.rs` — add the surface, rescale to the same volume [2.16, 2.17].
+//! 5. `spill/spill_boundary.rs` — boundaries A, B, K, before the collapse that pours over K
+//!    [3.4–3.9].
+//! 6. `tools/shape.rs` (shapes, push and scoop) and `tools/tool.rs` (the held [`Tool`]).
+//! 7. `flow/repose_collapse.rs` — the push's pile limit, then the flow at the avalanche's
+//!    rate (extension); `slide/sliding.rs` judges whether the rice rests against the wall.
+//! 8. `spill/spill_boundary.rs` — the spill [3.10–3.12]; `spill/free_fall.rs` — spilled rice
+//!    as ballistic particles, landing on the plate or counter [3.4.3].
+//! 9. `tools/tool.rs` — the tool's own heap spills; `flow/repose_collapse.rs` settles the
+//!    landed rice.
+//! 10. `draw/existence_probability.rs` — what is drawn as mesh and what as particles [3.1–3.3].
 //!
-//! The old model of reference [14] (`Model::LatticeOnly`) skips 1, 5 and 7, and [`lattice_only`]
-//! replaces 8 (it gathers thin layers) and 10 (mesh only);
-//! `Model::ThesisStrict` runs the printed 2.6–2.12 instead of [`sliding`] and skips 7.
+//! The old model of reference [14] (`Model::LatticeOnly`) skips 1, 5 and 7, and
+//! `draw/lattice_only.rs` replaces 8 (it gathers thin layers) and 10 (mesh only);
+//! `Model::ThesisStrict` runs the printed 2.6–2.12 instead of the sliding and skips 7.
+//!
+//! ## Fields that ride on the rice
+//! [`Simulation::add_field`] registers a conserved per-point field (an ingredient's share, a
+//! specific energy) on the serving. It lives in the one per-point store beside the heights,
+//! [`Fields`] on every [`Heap`], and every stage moves it with the volume it moves through that
+//! store's few operations (move a share from point to point, take from the top, put on top,
+//! spill into the carry, redistribute after the volume correction); rice off a heightfield (a
+//! [`Particle`], an airborne [`Column`]) carries its [`Content`]. A field added later is
+//! therefore carried everywhere without editing a stage (`tests/fields.rs`).
 
 // Per-point stages index several structure-of-arrays buffers with one index.
 #![allow(clippy::needless_range_loop)]
@@ -71,7 +83,7 @@ pub use base::params::{Model, Params};
 /// every target): `uniform(seed, stream, index)` in [0, 1).
 pub use base::rng::uniform;
 pub use heightfield::container::{Container, ContainerError};
-pub use heightfield::heap::Heap;
+pub use heightfield::heap::{Content, Fields, Heap, MAX_FIELDS};
 pub use heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
 pub use io::recorded_scene::RecordedScene;
 /// Recordings: the JSON Lines format, its strict parser (`recording::parse`) and writer.

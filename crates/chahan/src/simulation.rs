@@ -9,7 +9,7 @@ use crate::draw::existence_probability::{self, DrawSettings};
 use crate::draw::lattice_only;
 use crate::flow::repose_collapse;
 use crate::heightfield::container::{Container, ContainerError};
-use crate::heightfield::heap::Heap;
+use crate::heightfield::heap::{Content, Fields, Heap};
 use crate::heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
 use crate::io::recording::MAX_POSITION_M;
 use crate::motion::kinematics::{FloorHistory, Kinematics, PanMotion};
@@ -261,8 +261,11 @@ pub struct Simulation {
     step_index: u64,
     time_s: f64,
     stats: StepStats,
-    /// The cooking tool in the second hand, if any (`tool.rs`, `tool_heap.rs`).
+    /// The cooking tool in the second hand, if any (`tools/`).
     tool: Option<Tool>,
+    /// The pan's fields as they were at `previous_height_m` (a push the wall holds is undone
+    /// to both).
+    fields_before_step: Fields,
 }
 
 impl Simulation {
@@ -345,6 +348,7 @@ impl Simulation {
             time_s: 0.0,
             stats: StepStats::default(),
             tool: None,
+            fields_before_step: Fields::default(),
             config,
         };
         sim.draw();
@@ -378,6 +382,9 @@ impl Simulation {
             .for_each(|d| *d = crate::heightfield::heap::UNDECIDED);
         self.plate.height_m.iter_mut().for_each(|f| *f = 0.0);
         self.counter.height_m.iter_mut().for_each(|f| *f = 0.0);
+        for heap in [&mut self.pan, &mut self.plate, &mut self.counter] {
+            heap.fields.clear();
+        }
         self.pan.spill_carry_m3.iter_mut().for_each(|c| *c = 0.0);
         self.free_fall = FreeFall::default();
         self.airborne = Airborne::default();
@@ -434,6 +441,9 @@ impl Simulation {
         self.pan
             .previous_height_m
             .copy_from_slice(&self.pan.height_m);
+        if self.pan.fields.count() > 0 {
+            self.fields_before_step.clone_from(&self.pan.fields);
+        }
         self.stats = StepStats::default();
         if let Some([took_off, takeoff_time, landed, flight_time]) = toss {
             self.stats.took_off_m3 = took_off;
@@ -500,6 +510,9 @@ impl Simulation {
                     added,
                     self.pan_volume_m3,
                 );
+                self.pan
+                    .fields
+                    .redistribute(&self.pan.previous_height_m, &self.pan.height_m);
                 pushed = Some((surface, added));
             }
         }
@@ -577,6 +590,7 @@ impl Simulation {
             let spilled = spill_boundary::spill(
                 &self.pan.lattice,
                 &mut self.pan.height_m,
+                &mut self.pan.fields,
                 &self.pan.spill_boundary_m,
                 &mut self.pan.spill_carry_m3,
             );
@@ -584,7 +598,11 @@ impl Simulation {
             self.stats.spilled_m3 = spilled + poured;
             self.free_fall_stage(dt_s, &motion, &a);
         } else {
-            lattice_only::gather_thin_layers(&self.pan.lattice, &mut self.pan.height_m);
+            lattice_only::gather_thin_layers(
+                &self.pan.lattice,
+                &mut self.pan.height_m,
+                &mut self.pan.fields,
+            );
         }
 
         // The tool pushes and scoops, its heap spills (after the collapse and the landing, so
@@ -646,6 +664,7 @@ impl Simulation {
         repose_collapse::limit_pile(
             &self.pan.lattice,
             &mut self.pan.height_m,
+            &mut self.pan.fields,
             self.flow_force_m_s2,
             repose_collapse::PileLimit {
                 direction,
@@ -673,6 +692,7 @@ impl Simulation {
         repose_collapse::flow(
             &self.pan.lattice,
             &mut self.pan.height_m,
+            &mut self.pan.fields,
             force,
             p.repose_angle_rad,
             tol,
@@ -691,6 +711,9 @@ impl Simulation {
         self.pan
             .height_m
             .copy_from_slice(&self.pan.previous_height_m);
+        if self.pan.fields.count() > 0 {
+            self.pan.fields.clone_from(&self.fields_before_step);
+        }
         self.stats.collapse_sweeps += self.collapse_pan(self.flow_force_m_s2, spills).sweeps;
     }
 
@@ -950,7 +973,102 @@ impl Simulation {
     }
 }
 
-/// The cooking tool (extension, `tool.rs`): taken up, moved, put down.
+/// Conserved fields that ride on the rice (`heightfield::heap::Fields`): every stage moves
+/// them with the volume it moves, on every body, in the air and on the tool.
+impl Simulation {
+    /// Registers a field with `value_per_point` at each pan point (a share, a specific energy:
+    /// content = value × height), empty elsewhere. Returns the field's index. Refused for a
+    /// wrong length, a non-finite value, or past [`crate::heightfield::heap::MAX_FIELDS`].
+    pub fn add_field(&mut self, value_per_point: &[f64]) -> Result<usize, StepError> {
+        let n = self.pan.lattice.len();
+        if value_per_point.len() != n {
+            return Err(StepError::Heights(format!(
+                "{} field values given for {n} lattice points",
+                value_per_point.len()
+            )));
+        }
+        if let Some(i) = value_per_point.iter().position(|v| !v.is_finite()) {
+            return Err(StepError::Heights(format!(
+                "field value {} at point {i} must be finite",
+                value_per_point[i]
+            )));
+        }
+        let content = value_per_point
+            .iter()
+            .zip(&self.pan.height_m)
+            .map(|(v, h)| v * h)
+            .collect();
+        let field = self.pan.fields.push(content).map_err(StepError::Heights)?;
+        for heap in [&mut self.plate, &mut self.counter] {
+            heap.fields
+                .push(vec![0.0; heap.lattice.len()])
+                .map_err(StepError::Heights)?;
+        }
+        self.give_tool_the_fields();
+        self.asleep = None;
+        Ok(field)
+    }
+
+    /// Number of fields registered ([`Simulation::add_field`]).
+    pub fn field_count(&self) -> usize {
+        self.pan.fields.count()
+    }
+
+    /// A field's total over the pan, the plate, the counter, the tool and the air (carry,
+    /// free-fall particles, the airborne sheet), unit × m³: what was registered, to rounding.
+    pub fn field_total(&self, field: usize) -> f64 {
+        let mut total = 0.0;
+        for heap in [&self.pan, &self.plate, &self.counter] {
+            total += heap.fields.totals(heap.lattice.cell_area_m2)[field];
+        }
+        let in_air = |pool: &FreeFall| pool.particles.iter().map(|p| p.content[field]).sum::<f64>();
+        total += in_air(&self.free_fall);
+        total += self
+            .airborne
+            .columns
+            .iter()
+            .map(|c| c.content[field])
+            .sum::<f64>();
+        if let Some(t) = &self.tool {
+            total += t.heap.fields.totals(t.heap.lattice.cell_area_m2)[field];
+            total += in_air(&t.fall);
+        }
+        total
+    }
+
+    /// The contents of every parcel of rice off the heightfields (free-fall particles on their
+    /// way, the airborne sheet, the tool's falling rice), unit × m³ each: for tests and HUDs.
+    pub fn parcels_in_air(&self) -> Vec<(f64, Content)> {
+        let mut out: Vec<(f64, Content)> = self
+            .free_fall
+            .particles
+            .iter()
+            .map(|p| (p.volume_m3, p.content))
+            .collect();
+        out.extend(
+            self.airborne
+                .columns
+                .iter()
+                .map(|c| (c.volume_m3, c.content)),
+        );
+        if let Some(t) = &self.tool {
+            out.extend(t.fall.particles.iter().map(|p| (p.volume_m3, p.content)));
+        }
+        out
+    }
+
+    /// A new tool's heap carries the simulation's fields, empty.
+    fn give_tool_the_fields(&mut self) {
+        let count = self.pan.fields.count();
+        if let Some(t) = self.tool.as_mut() {
+            if t.heap.fields.count() != count {
+                t.heap.fields = Fields::empty(count, t.heap.lattice.len());
+            }
+        }
+    }
+}
+
+/// The cooking tool (extension, `tools/`): taken up, moved, put down.
 impl Simulation {
     /// Takes up a tool (`Some`) or puts it down (`None`). A tool put down lets its rice go as
     /// a block onto whatever is below it (never lost). The new tool starts at `pose` (world).
@@ -972,6 +1090,7 @@ impl Simulation {
             for i in 0..old.heap.lattice.len() {
                 let c = old.heap.spill_carry_m3[i];
                 if c > 0.0 {
+                    let content = old.heap.fields.take_carry_share(i, 1.0);
                     let w = old.pose.to_world(Vec3::new(
                         old.heap.lattice.x[i],
                         0.0,
@@ -983,6 +1102,7 @@ impl Simulation {
                             position_m: w,
                             velocity_m_s: Vec3::ZERO,
                             volume_m3: c,
+                            content,
                             diameter_m: old.heap.lattice.spacing_m,
                             phase: crate::spill::free_fall::Phase::Flight,
                             previous_local_m: self.kinematics.motion().pose.to_local(w),
@@ -1001,6 +1121,7 @@ impl Simulation {
                 self.plate_pose,
             )
         });
+        self.give_tool_the_fields();
         Ok(())
     }
     /// Where the hand holds the tool (world pose of the tool frame, `tool.rs`), applied at the
@@ -1034,6 +1155,7 @@ impl Simulation {
         );
         nt.requested = pose;
         self.tool = Some(nt);
+        self.give_tool_the_fields();
         Ok(())
     }
     pub fn tool(&self) -> Option<&Tool> {

@@ -307,6 +307,7 @@ fn rice_falling_onto_the_tool_lands_on_it() {
                     position_m: w,
                     velocity_m_s: Vec3::ZERO,
                     volume_m3: drop,
+                    content: [0.0; chahan::MAX_FIELDS],
                     diameter_m: 0.005,
                     phase: Phase::Flight,
                     previous_local_m: pan_pose.to_local(w),

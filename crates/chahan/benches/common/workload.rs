@@ -21,7 +21,7 @@
 use chahan::internals::deformation_surface::{self, Surface};
 use chahan::internals::existence_probability::{self, DrawSettings};
 use chahan::internals::free_fall::{Bodies, FreeFall};
-use chahan::internals::heap::Heap;
+use chahan::internals::heap::{Fields, Heap};
 use chahan::internals::kinematics::PanMotion;
 use chahan::internals::repose_collapse;
 use chahan::internals::spill_boundary::{self, BoundaryA};
@@ -335,11 +335,18 @@ pub fn relax(sim: &mut Simulation, max_sweeps: u32) -> u32 {
     );
     let mut h = pan.height_m.clone();
     let mut carry = vec![0.0; lattice.len()];
-    spill_boundary::spill(lattice, &mut h, &boundary, &mut carry);
+    spill_boundary::spill(
+        lattice,
+        &mut h,
+        &mut Fields::default(),
+        &boundary,
+        &mut carry,
+    );
     let mut poured = vec![0.0; lattice.len()];
     let stats = repose_collapse::collapse(
         lattice,
         &mut h,
+        &mut Fields::default(),
         force,
         p.repose_angle_rad,
         p.collapse_tolerance_fraction * lattice.spacing_m,
@@ -351,7 +358,13 @@ pub fn relax(sim: &mut Simulation, max_sweeps: u32) -> u32 {
             cell_area_m2: lattice.cell_area_m2,
         }),
     );
-    spill_boundary::spill(lattice, &mut h, &boundary, &mut carry);
+    spill_boundary::spill(
+        lattice,
+        &mut h,
+        &mut Fields::default(),
+        &boundary,
+        &mut carry,
+    );
     sim.set_pan_heights(&h).expect("relaxed heights are valid");
     stats.sweeps_run
 }
@@ -487,6 +500,7 @@ impl StageBench {
         spill_boundary::spill(
             lattice,
             &mut spilled_heights0,
+            &mut Fields::default(),
             &pan.spill_boundary_m,
             &mut spilled_carry0,
         );
@@ -594,6 +608,7 @@ impl StageBench {
                 let stats = repose_collapse::flow(
                     lattice,
                     &mut self.heights,
+                    &mut Fields::default(),
                     self.force,
                     p.repose_angle_rad,
                     p.collapse_tolerance_fraction * lattice.spacing_m,
@@ -626,6 +641,7 @@ impl StageBench {
                 let spilled = spill_boundary::spill(
                     lattice,
                     &mut self.heights,
+                    &mut Fields::default(),
                     &self.boundary,
                     &mut self.carry,
                 );

@@ -2,11 +2,12 @@
 //! into the neighbouring point with the most rice, so thin layers vanish — which is why the
 //! middle of the pan shows nothing while the rice slides across it (Fig. 4.3 A).
 
+use crate::heightfield::heap::Fields;
 use crate::heightfield::lattice::Lattice;
 
 /// Moves every height below `H_m` into its highest neighbour (if that one holds as much).
 /// Conserves volume exactly. Returns the volume moved, m³.
-pub fn gather_thin_layers(lattice: &Lattice, height_m: &mut [f64]) -> f64 {
+pub fn gather_thin_layers(lattice: &Lattice, height_m: &mut [f64], fields: &mut Fields) -> f64 {
     let h_m = lattice.spacing_m;
     let mut moved = 0.0;
     for i in 0..height_m.len() {
@@ -22,6 +23,7 @@ pub fn gather_thin_layers(lattice: &Lattice, height_m: &mut [f64]) -> f64 {
             }
         }
         if best.0 != usize::MAX {
+            fields.move_share(i, best.0, 1.0);
             height_m[best.0] += f;
             height_m[i] = 0.0;
             moved += f;
@@ -45,7 +47,7 @@ mod tests {
             .collect();
         let v0: f64 = h.iter().sum();
         for _ in 0..50 {
-            gather_thin_layers(&l, &mut h);
+            gather_thin_layers(&l, &mut h, &mut Fields::default());
         }
         assert!(((h.iter().sum::<f64>()) / v0 - 1.0).abs() < 1e-13);
         let thin = h.iter().filter(|&&f| f > 0.0 && f < hm).count();

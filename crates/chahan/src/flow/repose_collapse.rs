@@ -8,7 +8,7 @@
 //! convergence) remains to put a state at rest at once, e.g. to prepare a benchmark window.
 
 use crate::base::math::Vec3;
-use crate::heightfield::heap::HEIGHT_EPSILON_M;
+use crate::heightfield::heap::{transfer, Fields, HEIGHT_EPSILON_M};
 use crate::heightfield::lattice::Lattice;
 
 /// Outcome of one collapse.
@@ -88,6 +88,9 @@ pub struct FlowScratch {
     /// Per point under a [`Ceiling`]: the inflow it is offered, then the factor that limits
     /// it to the room below the ceiling.
     in_m: Vec<f64>,
+    /// Heights at the start of a pass, m, where fields ride on the rice (each pair's move
+    /// carries its share of what its source held then).
+    start_m: Vec<f64>,
 }
 
 /// A solid over part of the lattice that the rice may not flow into — a cooking tool in the
@@ -154,6 +157,7 @@ impl FlowScratch {
 pub fn flow(
     lattice: &Lattice,
     height_m: &mut [f64],
+    fields: &mut Fields,
     force: Vec3,
     repose_angle_rad: f64,
     tolerance_m: f64,
@@ -175,8 +179,15 @@ pub fn flow(
     }
     scratch.prepare(lattice);
     if let Some(pl) = pile {
-        let (moved, worst) =
-            pile_limit(lattice, height_m, pl, tolerance_m, max_pile_sweeps, ceiling);
+        let (moved, worst) = pile_limit(
+            lattice,
+            height_m,
+            fields,
+            pl,
+            tolerance_m,
+            max_pile_sweeps,
+            ceiling,
+        );
         stats.pile_moved_m3 = moved * lattice.cell_area_m2;
         stats.moved_m3 = stats.pile_moved_m3;
         stats.residual_m = worst;
@@ -202,7 +213,9 @@ pub fn flow(
         out_m,
         cap,
         in_m,
+        start_m,
     } = scratch;
+    let carries_fields = fields.count() > 0;
     for pass in 0..passes {
         let mut worst = 0.0f64;
         let mut moved = 0.0;
@@ -268,6 +281,11 @@ pub fn flow(
             }
         }
         // 3. Apply (each pair's move leaves one point and reaches the other).
+        if carries_fields {
+            start_m.clear();
+            start_m.extend_from_slice(height_m);
+            fields.snapshot();
+        }
         let mut any = false;
         for (k, &[i, j]) in lattice.pairs.iter().enumerate() {
             let m = flux_m[k];
@@ -278,6 +296,13 @@ pub fn flow(
             let mut m = if m > 0.0 { m * out_m[i] } else { m * out_m[j] };
             if ceiling.is_some() {
                 m *= if m > 0.0 { in_m[j] } else { in_m[i] };
+            }
+            if carries_fields {
+                let (from, to) = if m > 0.0 { (i, j) } else { (j, i) };
+                // (A move limited to nothing by an empty source moves nothing.)
+                if start_m[from] > 0.0 {
+                    fields.move_snapshot_share(from, to, m.abs() / start_m[from]);
+                }
             }
             height_m[i] -= m;
             height_m[j] += m;
@@ -292,11 +317,16 @@ pub fn flow(
             }
         }
         // 4. The lip: what now stands above K pours over it.
+        if carries_fields {
+            fields.drop_where_empty(height_m);
+        }
         if let Some(o) = overflow.as_mut() {
             if any {
                 for (i, h) in height_m.iter_mut().enumerate() {
                     let k = non_negative(o.boundary_m[i]);
                     if *h > k {
+                        // Poured into the carry (the caller adds `spilled_m3` to it).
+                        fields.spill_share(i, (*h - k) / *h, area);
                         o.spilled_m3[i] += (*h - k) * area;
                         *h = k;
                     }
@@ -325,6 +355,7 @@ pub fn flow(
 pub fn limit_pile(
     lattice: &Lattice,
     height_m: &mut [f64],
+    fields: &mut Fields,
     force: Vec3,
     pile: PileLimit<'_>,
     tolerance_m: f64,
@@ -335,7 +366,15 @@ pub fn limit_pile(
     if f_len <= 0.0 || -(force * (1.0 / f_len)).y < 0.05 {
         return (0.0, 0.0); // as in `flow`: no down, or the pan on its side
     }
-    let (moved, worst) = pile_limit(lattice, height_m, pile, tolerance_m, max_sweeps, ceiling);
+    let (moved, worst) = pile_limit(
+        lattice,
+        height_m,
+        fields,
+        pile,
+        tolerance_m,
+        max_sweeps,
+        ceiling,
+    );
     (moved * lattice.cell_area_m2, worst)
 }
 
@@ -346,6 +385,7 @@ pub fn limit_pile(
 fn pile_limit(
     lattice: &Lattice,
     height_m: &mut [f64],
+    fields: &mut Fields,
     pl: PileLimit<'_>,
     tolerance_m: f64,
     max_sweeps: u32,
@@ -376,8 +416,7 @@ fn pile_limit(
                 if let Some(cl) = ceiling {
                     delta = smaller(delta, non_negative(cl.height_m[back] - height_m[back]));
                 }
-                height_m[front] -= delta;
-                height_m[back] += delta;
+                transfer(height_m, fields, front, back, delta);
                 moved += delta;
                 worst = larger(worst, over);
                 changed |= delta != 0.0;
@@ -399,6 +438,7 @@ fn pile_limit(
 pub fn collapse(
     lattice: &Lattice,
     height_m: &mut [f64],
+    fields: &mut Fields,
     force: Vec3,
     repose_angle_rad: f64,
     tolerance_m: f64,
@@ -443,8 +483,7 @@ pub fn collapse(
                 if over > tolerance_m * 0.5 {
                     let delta = (0.5 * over).min(height_m[front]);
                     changed = true;
-                    height_m[front] -= delta;
-                    height_m[back] += delta;
+                    transfer(height_m, fields, front, back, delta);
                     moved += delta;
                     pile_moved += delta;
                     if over > worst {
@@ -492,13 +531,17 @@ pub fn collapse(
                     changed = true;
                     // `to` fills up to its lip; what still stands too steep above `from` pours
                     // over it: lower `from` alone (u moves by δ·sign) until the slope is at θ.
-                    height_m[from] -= room;
-                    height_m[to] += room;
+                    transfer(height_m, fields, from, to, room);
                     moved += room;
                     let u1 = height_m[j] - height_m[i];
                     let fallback = || u1 + sign * over / rise;
                     let target = limit_root(a, c, sin2, d2, u1, sign).unwrap_or_else(fallback);
                     let pour = ((target - u1) * sign).clamp(0.0, height_m[from]);
+                    // Poured over `to`'s lip: it joins `to`'s carry (as `spilled_m3[to]`).
+                    if height_m[from] > 0.0 {
+                        let share = pour / height_m[from];
+                        fields.spill_share_into(from, to, share, o.cell_area_m2);
+                    }
                     height_m[from] -= pour;
                     o.spilled_m3[to] += pour * o.cell_area_m2;
                     moved += pour;
@@ -509,8 +552,7 @@ pub fn collapse(
                 continue;
             }
             changed = true;
-            height_m[from] -= delta;
-            height_m[to] += delta;
+            transfer(height_m, fields, from, to, delta);
             moved += delta;
         }
         stats.sweeps = sweep + 1;
@@ -583,6 +625,7 @@ pub fn settle_landed(
     let c = flow(
         &heap.lattice,
         &mut heap.height_m,
+        &mut heap.fields,
         down,
         heap.packed_repose_angle_rad
             .unwrap_or(params.repose_angle_rad),
@@ -654,7 +697,16 @@ mod tests {
             Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0)
         };
         let mut h = bank.clone();
-        let (moved, _) = limit_pile(&l, &mut h, at(30.0), pile, 1e-6, 12, None);
+        let (moved, _) = limit_pile(
+            &l,
+            &mut h,
+            &mut Fields::default(),
+            at(30.0),
+            pile,
+            1e-6,
+            12,
+            None,
+        );
         assert!(moved > 0.0);
         let (v0, v1): (f64, f64) = (bank.iter().sum(), h.iter().sum());
         assert!((v1 / v0 - 1.0).abs() < 1e-13, "volume {v0} -> {v1}");
@@ -664,7 +716,16 @@ mod tests {
         for force in [at(88.0), Vec3::new(0.0, 0.0, 0.0)] {
             let mut h = bank.clone();
             assert_eq!(
-                limit_pile(&l, &mut h, force, pile, 1e-6, 12, None),
+                limit_pile(
+                    &l,
+                    &mut h,
+                    &mut Fields::default(),
+                    force,
+                    pile,
+                    1e-6,
+                    12,
+                    None
+                ),
                 (0.0, 0.0)
             );
             assert_eq!(h, bank);
@@ -681,7 +742,17 @@ mod tests {
         let theta = 35f64.to_radians();
         let tol = 1e-6;
         for _ in 0..200 {
-            collapse(&l, &mut h, down, theta, tol, 64, None, None);
+            collapse(
+                &l,
+                &mut h,
+                &mut Fields::default(),
+                down,
+                theta,
+                tol,
+                64,
+                None,
+                None,
+            );
         }
         let v1: f64 = h.iter().sum();
         assert!((v1 / v0 - 1.0).abs() < 1e-13);
@@ -716,6 +787,7 @@ mod tests {
         let s = flow(
             &l,
             &mut h,
+            &mut Fields::default(),
             down,
             theta,
             tol,
@@ -742,6 +814,7 @@ mod tests {
             flow(
                 &l,
                 &mut h,
+                &mut Fields::default(),
                 down,
                 theta,
                 tol,
@@ -792,6 +865,7 @@ mod tests {
             flow(
                 &l,
                 &mut h,
+                &mut Fields::default(),
                 Vec3::new(0.0, -9.81, 0.0),
                 35f64.to_radians(),
                 1e-6,
@@ -823,7 +897,17 @@ mod tests {
             let t: f64 = f64::to_radians(tilt_deg);
             let force = Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0);
             let mut h = vec![0.02; l.len()];
-            let s = collapse(&l, &mut h, force, theta, 1e-7, 200, None, None);
+            let s = collapse(
+                &l,
+                &mut h,
+                &mut Fields::default(),
+                force,
+                theta,
+                1e-7,
+                200,
+                None,
+                None,
+            );
             assert_eq!(s.moved_m3 > 0.0, moves, "tilt {tilt_deg}°");
             if moves {
                 let xs: f64 = (0..l.len()).map(|i| h[i] * l.x[i]).sum();

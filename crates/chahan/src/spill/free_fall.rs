@@ -9,7 +9,7 @@ use crate::base::math::Vec3;
 use crate::base::rng;
 use crate::draw::existence_probability::REFERENCE_FRAME_S;
 use crate::heightfield::container::Container;
-use crate::heightfield::heap::Heap;
+use crate::heightfield::heap::{Content, Heap};
 use crate::motion::kinematics::PanMotion;
 use crate::motion::pose::PanPose;
 use crate::spill::spill_boundary::{height_a, height_b, BoundaryA};
@@ -79,6 +79,8 @@ pub struct Particle {
     pub velocity_m_s: Vec3,
     /// Rice it carries, m³.
     pub volume_m3: f64,
+    /// What it carries of each field riding on the rice (`Fields`), unit × m³.
+    pub content: Content,
     /// Drawn diameter, m.
     pub diameter_m: f64,
     pub phase: Phase,
@@ -121,7 +123,9 @@ pub struct FreeFall {
     pub crossings: Vec<[f64; 3]>,
     /// Particles that landed back in the pan this step: (x, z) pan frame, m, and volume, m³
     /// (reused between steps).
-    into_pan: Vec<[f64; 3]>,
+    into_pan: Vec<([f64; 3], Content)>,
+    /// What each of this step's carry moves to the rim takes of the fields, unit × m³.
+    moved_content: Vec<Content>,
 }
 
 /// The bodies particles can meet.
@@ -303,6 +307,19 @@ impl FreeFall {
                     }
                 }
             }
+            // The fields of what grew go with it (the share of each carry that is new), taken
+            // from every point first and then added, as the volumes are.
+            if pan.fields.count() > 0 {
+                self.moved_content.clear();
+                for &(i, _, grown) in &self.moves {
+                    let share = (grown / pan.spill_carry_m3[i]).min(1.0);
+                    self.moved_content
+                        .push(pan.fields.take_carry_share(i, share));
+                }
+                for (&(_, j, _), content) in self.moves.iter().zip(&self.moved_content) {
+                    pan.fields.add_to_carry(j, content);
+                }
+            }
             for &(i, _, _) in &self.moves {
                 pan.spill_carry_m3[i] = self.last_carry_m3[i];
             }
@@ -339,6 +356,8 @@ impl FreeFall {
                 let c = pan.spill_carry_m3[i];
                 pan.height_m[i] += c / pan.lattice.cell_area_m2;
                 pan.spill_carry_m3[i] = 0.0;
+                let content = pan.fields.take_carry_share(i, 1.0);
+                pan.fields.put(i, &content, pan.lattice.cell_area_m2);
                 returned += c;
             }
             let emptied = (stalled || (pan.height_m[i] <= 0.0 && !self.draining[i]))
@@ -360,6 +379,12 @@ impl FreeFall {
                 }
                 draw += 1;
                 let volume = (k as f64 * unit).min(pan.spill_carry_m3[i]);
+                let share = if volume >= pan.spill_carry_m3[i] {
+                    1.0
+                } else {
+                    volume / pan.spill_carry_m3[i]
+                };
+                let content = pan.fields.take_carry_share(i, share);
                 pan.spill_carry_m3[i] = if volume >= pan.spill_carry_m3[i] {
                     0.0
                 } else {
@@ -381,6 +406,7 @@ impl FreeFall {
                     position_m: motion.pose.to_world(from),
                     velocity_m_s: motion.velocity_of(from),
                     volume_m3: volume,
+                    content,
                     diameter_m: diameter,
                     phase: Phase::RimRun {
                         from,
@@ -487,7 +513,7 @@ impl FreeFall {
             p.previous_local_m = local;
             if land_in_pan {
                 let v = p.volume_m3;
-                into_pan.push([local.x, local.z, v]);
+                into_pan.push(([local.x, local.z, v], p.content));
                 landed.pan_m3 += v;
                 self.particles.swap_remove(i);
                 continue;
@@ -498,7 +524,7 @@ impl FreeFall {
                 let j = bodies.plate.lattice.nearest(on_plate.x, on_plate.z);
                 if on_plate.y <= bodies.plate.height_m[j] + r {
                     let v = p.volume_m3;
-                    bodies.plate.deposit(on_plate.x, on_plate.z, v);
+                    bodies.plate.deposit(on_plate.x, on_plate.z, v, &p.content);
                     landed.plate_m3 += v;
                     self.particles.swap_remove(i);
                     continue;
@@ -511,15 +537,15 @@ impl FreeFall {
                     .counter
                     .container
                     .clamp_inside(on_counter.x, on_counter.z, 0.0);
-                bodies.counter.deposit(c[0], c[1], v);
+                bodies.counter.deposit(c[0], c[1], v, &p.content);
                 landed.counter_m3 += v;
                 self.particles.swap_remove(i);
                 continue;
             }
             i += 1;
         }
-        for &[x, z, v] in &into_pan {
-            bodies.pan.deposit(x, z, v);
+        for ([x, z, v], content) in &into_pan {
+            bodies.pan.deposit(*x, *z, *v, content);
         }
         self.into_pan = into_pan;
         self.render.clear();

@@ -5,6 +5,7 @@
 
 use crate::base::math::Vec3;
 use crate::heightfield::container::Container;
+use crate::heightfield::heap::Fields;
 use crate::heightfield::lattice::Lattice;
 
 /// Edges whose midpoints lie this close along the force count as equally low (the first one
@@ -167,6 +168,7 @@ pub fn drain_towards_rim(
 pub fn spill(
     lattice: &Lattice,
     height_m: &mut [f64],
+    fields: &mut Fields,
     boundary_m: &[f64],
     carry_m3: &mut [f64],
 ) -> f64 {
@@ -177,6 +179,7 @@ pub fn spill(
         let f = height_m[i];
         if f > k {
             let o = f - k; // 3.11
+            fields.spill_share(i, o / f, area);
             height_m[i] = k;
             carry_m3[i] += o * area;
             spilled += o * area;
@@ -345,7 +348,7 @@ mod tests {
         let mut k = vec![0.1; l.len()];
         k[2] = 0.03;
         let mut carry = vec![0.0; l.len()];
-        let out = spill(&l, &mut h, &k, &mut carry);
+        let out = spill(&l, &mut h, &mut Fields::default(), &k, &mut carry);
         assert_eq!(h[2], 0.03);
         assert!((out - 0.02 * l.cell_area_m2).abs() < 1e-18);
         assert_eq!(carry[2], out);

@@ -42,7 +42,7 @@
 
 use crate::base::math::Vec3;
 use crate::heightfield::container::Container;
-use crate::heightfield::heap::Heap;
+use crate::heightfield::heap::{portion, Content, Heap};
 use crate::motion::pose::PanPose;
 
 /// Spacing of the sample points on the tool's surfaces, m: well below the finest lattice
@@ -537,6 +537,10 @@ pub fn displace(
         if f <= floor {
             continue;
         }
+        // What the tool cuts out carries its share of every field (`Fields`), handed on with
+        // each part of it in proportion to its volume.
+        let removed_m3 = (f - floor) * area;
+        let removed = body.fields.take_share(j, (f - floor) / f, area);
         body.height_m[j] = floor;
         body.disturbed = true;
         // A blade takes up only what lies over its top face (it slides under the rice; what
@@ -550,7 +554,8 @@ pub fn displace(
             let w = body_now.to_world(Vec3::new(body.lattice.x[j], cut, body.lattice.z[j]));
             let local = tool_now.to_local(w);
             let c = tool_heap.container.clamp_inside(local.x, local.z, 0.0);
-            tool_heap.deposit(c[0], c[1], (f - cut) * area);
+            let share = (f - cut) * area / removed_m3;
+            tool_heap.deposit(c[0], c[1], (f - cut) * area, &portion(&removed, share));
             t.scooped_m3 += (f - cut) * area;
         }
         let excess = cut - floor;
@@ -616,6 +621,8 @@ pub fn displace(
                 let put = (rest / area).min(cap - body.height_m[q]);
                 if put > 0.0 {
                     body.height_m[q] += put;
+                    body.fields
+                        .put(q, &portion(&removed, put * area / removed_m3), area);
                     rest -= put * area;
                     if rest <= 0.0 {
                         break;
@@ -628,15 +635,20 @@ pub fn displace(
                 let room = headroom(&body.height_m, q);
                 let put = (rest / area).min(room);
                 body.height_m[q] += put;
+                body.fields
+                    .put(q, &portion(&removed, put * area / removed_m3), area);
                 rest -= put * area;
             }
         }
         if rest > 0.0 {
-            rest = spread_to_free_neighbours(body, j, rest, &headroom_vec(&fp, body));
+            let parcel = (&removed, removed_m3);
+            rest = spread_to_free_neighbours(body, j, rest, &headroom_vec(&fp, body), parcel);
         }
         if rest > 0.0 {
             // The tool covers the whole floor: nowhere to go; the rice stays (never lost).
             body.height_m[j] += rest / area;
+            body.fields
+                .put(j, &portion(&removed, rest / removed_m3), area);
             t.pushed_m3 -= rest;
         }
     }
@@ -662,7 +674,15 @@ fn headroom_vec(fp: &Footprint, body: &Heap) -> Vec<f64> {
 
 /// Breadth-first from `start` over the lattice's neighbours: fills the nearest points with
 /// room until `volume_m3` is placed. Returns what could not be placed, m³.
-fn spread_to_free_neighbours(body: &mut Heap, start: usize, volume_m3: f64, room: &[f64]) -> f64 {
+/// `parcel`: the content of the rice being placed and its whole volume, m³ (each put carries
+/// its share).
+fn spread_to_free_neighbours(
+    body: &mut Heap,
+    start: usize,
+    volume_m3: f64,
+    room: &[f64],
+    parcel: (&Content, f64),
+) -> f64 {
     let area = body.lattice.cell_area_m2;
     let n = body.lattice.len();
     let mut seen = vec![false; n];
@@ -674,6 +694,8 @@ fn spread_to_free_neighbours(body: &mut Heap, start: usize, volume_m3: f64, room
         if i != start && room[i] > 0.0 {
             let put = (rest / area).min(room[i]);
             body.height_m[i] += put;
+            body.fields
+                .put(i, &portion(parcel.0, put * area / parcel.1), area);
             rest -= put * area;
             if rest <= 0.0 {
                 return 0.0;

@@ -16,7 +16,7 @@ use crate::base::math::Vec3;
 use crate::base::params::Params;
 use crate::draw::existence_probability::{self, DrawSettings};
 use crate::flow::repose_collapse;
-use crate::heightfield::heap::Heap;
+use crate::heightfield::heap::{portion, Content, Heap};
 use crate::motion::kinematics::{Kinematics, PanMotion};
 use crate::motion::pose::PanPose;
 use crate::spill::free_fall::{Bodies, FreeFall, Phase};
@@ -136,6 +136,7 @@ impl Tool {
             .iter_mut()
             .for_each(|f| *f = 0.0);
         self.heap.spill_carry_m3.iter_mut().for_each(|c| *c = 0.0);
+        self.heap.fields.clear();
         self.fall = FreeFall::default();
         self.plate_packed = false;
     }
@@ -260,7 +261,7 @@ impl Tool {
                     };
                     if over {
                         let c = self.heap.container.clamp_inside(x, z, 0.0);
-                        self.heap.deposit(c[0], c[1], p.volume_m3);
+                        self.heap.deposit(c[0], c[1], p.volume_m3, &p.content);
                         caught += p.volume_m3;
                         keep = false;
                     }
@@ -371,6 +372,7 @@ impl Tool {
                 repose_collapse::collapse(
                     &self.heap.lattice,
                     &mut self.heap.height_m,
+                    &mut self.heap.fields,
                     force,
                     theta,
                     tol,
@@ -388,6 +390,7 @@ impl Tool {
                 spill_boundary::spill(
                     &self.heap.lattice,
                     &mut self.heap.height_m,
+                    &mut self.heap.fields,
                     &self.heap.spill_boundary_m,
                     &mut self.heap.spill_carry_m3,
                 )
@@ -492,6 +495,7 @@ impl Tool {
         repose_collapse::flow(
             l,
             &mut self.heap.height_m,
+            &mut self.heap.fields,
             force,
             theta,
             tol,
@@ -512,6 +516,7 @@ impl Tool {
         spill_boundary::spill(
             l,
             &mut self.heap.height_m,
+            &mut self.heap.fields,
             &self.lip_m,
             &mut self.heap.spill_carry_m3,
         )
@@ -573,21 +578,22 @@ impl Tool {
         };
         let on_plate = b.plate_pose.to_local(centre);
         let on_pan = b.pan_pose.to_local(centre);
+        let content = self.heap.fields.take_all(self.heap.lattice.cell_area_m2);
         self.heap.height_m.iter_mut().for_each(|f| *f = 0.0);
         self.stats.released_m3 = v;
         if b.plate.container.contains(on_plate.x, on_plate.z) {
-            stamp(b.plate, on_plate.x, on_plate.z, v, profile);
+            stamp(b.plate, on_plate.x, on_plate.z, v, &content, profile);
             self.plate_packed = true;
             b.plate.packed_repose_angle_rad = Some(self.params.packed_repose_angle_rad);
             b.plate.disturbed = true;
             0.0
         } else if b.pan.container.contains(on_pan.x, on_pan.z) && on_pan.y > 0.0 {
-            stamp(b.pan, on_pan.x, on_pan.z, v, profile);
+            stamp(b.pan, on_pan.x, on_pan.z, v, &content, profile);
             v
         } else {
             let c = b.counter_pose.to_local(centre);
             let cc = b.counter.container.clamp_inside(c.x, c.z, 0.0);
-            stamp(b.counter, cc[0], cc[1], v, profile);
+            stamp(b.counter, cc[0], cc[1], v, &content, profile);
             0.0
         }
     }
@@ -595,8 +601,15 @@ impl Tool {
 
 /// Adds `volume_m3` to `heap` around (x, z) with weights `profile(r²)`, exactly (the weights
 /// are normalised over the points they fall on; a profile that misses every point puts it all
-/// on the nearest point).
-pub fn stamp(heap: &mut Heap, x: f64, z: f64, volume_m3: f64, profile: impl Fn(f64) -> f64) {
+/// on the nearest point). `content` (unit × m³) is spread with the volume.
+pub fn stamp(
+    heap: &mut Heap,
+    x: f64,
+    z: f64,
+    volume_m3: f64,
+    content: &Content,
+    profile: impl Fn(f64) -> f64,
+) {
     let l = &heap.lattice;
     let w: Vec<f64> = (0..l.len())
         .map(|i| {
@@ -610,8 +623,14 @@ pub fn stamp(heap: &mut Heap, x: f64, z: f64, volume_m3: f64, profile: impl Fn(f
         for (f, wi) in heap.height_m.iter_mut().zip(&w) {
             *f += wi * scale;
         }
+        let area = heap.lattice.cell_area_m2;
+        for (i, wi) in w.iter().enumerate() {
+            if *wi > 0.0 {
+                heap.fields.put(i, &portion(content, wi / sum), area);
+            }
+        }
     } else {
-        heap.deposit(x, z, volume_m3);
+        heap.deposit(x, z, volume_m3, content);
     }
     heap.disturbed = true;
 }
@@ -621,6 +640,7 @@ mod tests {
     use super::*;
     use crate::base::math::Quat;
     use crate::heightfield::container::Container;
+    use crate::heightfield::heap::MAX_FIELDS;
     use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     fn heap(c: Container, spec: LatticeSpec) -> Heap {
@@ -641,7 +661,7 @@ mod tests {
         p.disturbed = false;
         let (x, z, v) = (0.02, -0.01, 5e-5);
         let profile = |r2: f64| (0.04f64 * 0.04 - r2).max(0.0);
-        stamp(&mut p, x, z, v, profile);
+        stamp(&mut p, x, z, v, &[0.0; MAX_FIELDS], profile);
         assert!((p.volume_m3() / v - 1.0).abs() < 1e-12, "{}", p.volume_m3());
         let l = &p.lattice;
         let w = |i: usize| profile((l.x[i] - x).powi(2) + (l.z[i] - z).powi(2));
@@ -653,7 +673,13 @@ mod tests {
         assert!(p.disturbed);
         // Narrower than the lattice: all on the nearest point.
         let mut p = plate();
-        stamp(&mut p, x, z, v, |r2| if r2 < 1e-12 { 1.0 } else { 0.0 });
+        stamp(&mut p, x, z, v, &[0.0; MAX_FIELDS], |r2| {
+            if r2 < 1e-12 {
+                1.0
+            } else {
+                0.0
+            }
+        });
         let k = p.lattice.nearest(x, z);
         assert!((p.height_m[k] * p.lattice.cell_area_m2 / v - 1.0).abs() < 1e-12);
         assert_eq!(p.height_m.iter().filter(|&&f| f > 0.0).count(), 1);
@@ -786,6 +812,7 @@ mod tests {
             position_m: Vec3::ZERO,
             velocity_m_s: Vec3::ZERO,
             volume_m3: 2e-7,
+            content: [0.0; MAX_FIELDS],
             diameter_m: 0.005,
             phase: Phase::Flight,
             previous_local_m: Vec3::ZERO,
@@ -824,6 +851,7 @@ mod tests {
             position_m: at,
             velocity_m_s: v,
             volume_m3: 1e-7,
+            content: [0.0; MAX_FIELDS],
             diameter_m: 0.005,
             phase,
             previous_local_m: Vec3::ZERO,

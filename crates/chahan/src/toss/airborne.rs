@@ -22,7 +22,7 @@
 
 use crate::base::math::Vec3;
 use crate::base::rng;
-use crate::heightfield::heap::Heap;
+use crate::heightfield::heap::{Content, Heap};
 use crate::motion::pose::PanPose;
 use crate::spill::free_fall::{FreeFall, Particle, Phase};
 
@@ -68,6 +68,8 @@ pub struct Column {
     pub height_m: f64,
     /// Rice it carries, m³.
     pub volume_m3: f64,
+    /// What it carries of each field riding on the rice (`Fields`), unit × m³.
+    pub content: Content,
     /// Base in the pan frame at the last check, m.
     pub previous_local_m: Vec3,
     /// How far inside the floor's outline its base was at the last check (pan frame, m).
@@ -193,7 +195,7 @@ impl Airborne {
                     let pose = interpolate(pose0, pose1, t0_s, t1_s, t);
                     let at = pose.to_local(c.position_at(t, gravity_m_s2));
                     let xz = pan.container.clamp_inside(at.x, at.z, 0.0);
-                    pan.deposit(xz[0], xz[1], c.volume_m3);
+                    pan.deposit(xz[0], xz[1], c.volume_m3, &c.content);
                     if self.arrived_s.len() != pan.lattice.len() {
                         self.arrived_s = vec![f64::NEG_INFINITY; pan.lattice.len()];
                     }
@@ -363,6 +365,7 @@ fn hand_over(
         position_m: c.position_at(t, g),
         velocity_m_s: c.velocity_at(t, g),
         volume_m3: c.volume_m3,
+        content: c.content,
         diameter_m: spacing_m * libm::cbrt(c.volume_m3 / unit_m3),
         phase: Phase::Flight,
         previous_local_m: c.previous_local_m,
@@ -375,6 +378,7 @@ mod tests {
     use super::*;
     use crate::base::math::Quat;
     use crate::heightfield::container::Container;
+    use crate::heightfield::heap::MAX_FIELDS;
     use crate::heightfield::lattice::{Lattice, LatticeSpec};
 
     const G: f64 = 9.81;
@@ -404,6 +408,7 @@ mod tests {
             normal: pose.orientation.rotate(Vec3::Y),
             height_m,
             volume_m3: volume,
+            content: [0.0; MAX_FIELDS],
             previous_local_m: at,
             inside_m: pan.container.inside_distance(at.x, at.z),
             point: pan.lattice.nearest(at.x, at.z) as u32,

@@ -86,6 +86,7 @@ pub fn take_off(
             ),
         };
         let volume = h * area;
+        let content = pan.fields.take_share(i, 1.0, area);
         pan.height_m[i] = 0.0;
         pan.disturbed = true;
         airborne.columns.push(Column {
@@ -98,6 +99,7 @@ pub fn take_off(
             normal,
             height_m: h,
             volume_m3: volume,
+            content,
             previous_local_m: Vec3::new(x, 0.0, z),
             inside_m: pan.container.inside_distance(x, z),
             point: i as u32,
