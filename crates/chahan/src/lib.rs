@@ -79,6 +79,7 @@ mod simulation;
 
 pub use base::math::{Quat, Vec3};
 pub use base::params::{Model, Params};
+pub use base::report::{StepError, StepStats, Volumes, MAX_POSITION_M, MAX_STEP_S};
 /// The seeded, counter-based hash the model draws its random numbers with (the same bits on
 /// every target): `uniform(seed, stream, index)` in [0, 1).
 pub use base::rng::uniform;
@@ -92,7 +93,7 @@ pub use io::recording;
 pub use io::replay;
 pub use motion::kinematics::PanMotion;
 pub use motion::pose::PanPose;
-pub use simulation::{ConfigError, Scene, SimConfig, Simulation, StepError, StepStats, Volumes};
+pub use simulation::{ConfigError, Scene, SimConfig, Simulation};
 pub use spill::free_fall::{FreeFall, Particle, Phase};
 pub use spill::spill_boundary::capacity_m3;
 pub use tools::shape::{ToolKind, ToolParams};

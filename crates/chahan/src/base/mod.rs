@@ -3,4 +3,5 @@
 
 pub mod math;
 pub mod params;
+pub mod report;
 pub mod rng;

@@ -156,8 +156,8 @@ impl Default for Params {
 
 impl Params {
     /// The rate of the repose collapse's flow for a step of `dt_s` seconds.
-    pub fn flow_rate(&self, dt_s: f64) -> crate::flow::repose_collapse::FlowRate {
-        crate::flow::repose_collapse::FlowRate {
+    pub fn flow_rate(&self, dt_s: f64) -> FlowRate {
+        FlowRate {
             dt_s,
             speed_m_s: self.avalanche_speed_m_s,
             depth_m: self.flow_depth_m,
@@ -220,4 +220,26 @@ impl Params {
         check("max_clump", self.max_clump as f64, 1.0, 64.0)?;
         Ok(())
     }
+}
+
+/// Step-rate-independent reference frame time for 3.1 (the draw) and for judging a spill's
+/// growth (`spill/free_fall.rs`), s.
+pub const REFERENCE_FRAME_S: f64 = 1.0 / 60.0;
+
+/// How fast the rice flows (`flow::repose_collapse::flow`): the inputs of the rate, each from
+/// [`Params`] ([`Params::flow_rate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowRate {
+    /// Time the flow covers, s (the step).
+    pub dt_s: f64,
+    /// Depth-averaged speed `u` of the flowing surface layer, m/s.
+    pub speed_m_s: f64,
+    /// Thickness of the flowing surface layer, m: a point flows with at most this much of its
+    /// height (a deep pile avalanches in a surface layer, not as a block).
+    pub depth_m: f64,
+    /// Passes per second of simulated time, Hz: the step runs `ceil(dt · rate)` passes (at
+    /// least one, at most `max_passes`), so the work per simulated second — and with it the
+    /// result — does not depend on the step rate.
+    pub pass_rate_hz: f64,
+    pub max_passes: u32,
 }

@@ -13,11 +13,9 @@
 //! `|f_t − f_(t−1)|` is taken per 1/60 s (the thesis's frame), so the look does not depend
 //! on the step rate.
 
+pub use crate::base::params::REFERENCE_FRAME_S;
 use crate::base::rng;
 use crate::heightfield::heap::{Heap, UNDECIDED};
-
-/// Step-rate-independent reference frame time for 3.1, s.
-pub const REFERENCE_FRAME_S: f64 = 1.0 / 60.0;
 
 /// Settings of one draw.
 #[derive(Clone, Copy, Debug)]

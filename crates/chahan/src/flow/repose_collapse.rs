@@ -8,6 +8,7 @@
 //! convergence) remains to put a state at rest at once, e.g. to prepare a benchmark window.
 
 use crate::base::math::Vec3;
+pub use crate::base::params::FlowRate;
 use crate::heightfield::heap::{transfer, Fields, HEIGHT_EPSILON_M};
 use crate::heightfield::lattice::Lattice;
 
@@ -55,25 +56,6 @@ pub struct Overflow<'a> {
 /// cones and wall piles at `θ` to within 1° where `2` still stood 1–2° steep after 3 s
 /// (the slope's excess diffuses out three times slower).
 const PAIR_RELAXATION: f64 = 6.0;
-
-/// How fast the rice flows (see [`flow`]): the inputs of the rate, each from [`Params`].
-///
-/// [`Params`]: crate::base::params::Params
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FlowRate {
-    /// Time the flow covers, s (the step).
-    pub dt_s: f64,
-    /// Depth-averaged speed `u` of the flowing surface layer, m/s.
-    pub speed_m_s: f64,
-    /// Thickness of the flowing surface layer, m: a point flows with at most this much of its
-    /// height (a deep pile avalanches in a surface layer, not as a block).
-    pub depth_m: f64,
-    /// Passes per second of simulated time, Hz: the step runs `ceil(dt · rate)` passes (at
-    /// least one, at most `max_passes`), so the work per simulated second — and with it the
-    /// result — does not depend on the step rate.
-    pub pass_rate_hz: f64,
-    pub max_passes: u32,
-}
 
 /// Buffers the flow reuses between steps (one per lattice), so a step allocates nothing.
 #[derive(Clone, Debug, Default)]

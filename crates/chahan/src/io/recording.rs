@@ -32,6 +32,7 @@ use core::fmt;
 use serde_json::{Map, Value};
 
 use crate::base::math::{Quat, Vec3};
+pub use crate::base::report::MAX_POSITION_M;
 use crate::io::recorded_scene::RecordedScene;
 use crate::motion::pose::PanPose;
 use crate::tools::shape::ToolKind;
@@ -53,8 +54,6 @@ pub const UNIT_ORIENTATION: &str = "quaternion xyzw, pan-local to world";
 /// The header's `frame` value.
 pub const FRAME: &str = "world, y up, gravity -y";
 
-/// Largest accepted |position component|, m: anything beyond is a unit or tracking error.
-pub const MAX_POSITION_M: f64 = 1e3;
 /// Largest accepted sample time, s (about 11.5 days).
 pub const MAX_TIME_S: f64 = 1e6;
 /// Largest accepted |‖q‖ − 1| before re-normalisation.

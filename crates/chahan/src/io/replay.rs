@@ -1,8 +1,9 @@
 //! Replaying a recording: the one loop the CLI, the WebAssembly module and the tests share,
 //! so that a seed and a recording give the same bits on every target.
 
+use crate::base::report::StepError;
 use crate::io::recording::Recording;
-use crate::simulation::{Simulation, StepError};
+use crate::simulation::Simulation;
 
 /// Number of fixed steps of `1/hz` that cover the recording.
 pub fn step_count(recording: &Recording, hz: f64) -> u64 {

@@ -8,9 +8,9 @@
 
 use crate::base::math::Vec3;
 use crate::base::params::Params;
+use crate::base::report::StepStats;
 use crate::flow::repose_collapse::CollapseStats;
 use crate::heightfield::lattice::Lattice;
-use crate::simulation::StepStats;
 use crate::slide::deformation_surface::{self, GroupMoments, Surface};
 use crate::slide::wall_reaction;
 

@@ -6,8 +6,8 @@
 //! the counter, whose heightfields take their volume; nothing is ever deleted.
 
 use crate::base::math::Vec3;
+use crate::base::params::REFERENCE_FRAME_S;
 use crate::base::rng;
-use crate::draw::existence_probability::REFERENCE_FRAME_S;
 use crate::heightfield::container::Container;
 use crate::heightfield::heap::{Content, Heap};
 use crate::motion::kinematics::PanMotion;
