@@ -91,6 +91,8 @@ double chahan_sim_step_time_s(const ChahanSim *sim); /* simulated time so far, s
 uint32_t chahan_sim_lattice_len(const ChahanSim *sim, uint32_t body);
 const float *chahan_sim_lattice_xz(const ChahanSim *sim, uint32_t body);      /* 2 floats per point, body-local m */
 const float *chahan_sim_mesh_height(const ChahanSim *sim, uint32_t body);     /* 1 float per point, m, height to draw the mesh at */
+const double *chahan_sim_height(const ChahanSim *sim, uint32_t body);         /* 1 double per point, m: the rice heights the model computes with */
+double chahan_sim_cell_area_m2(const ChahanSim *sim, uint32_t body);          /* floor area each point stands for, m^2 (equal cells) */
 uint32_t chahan_sim_triangle_count(const ChahanSim *sim, uint32_t body);
 const uint32_t *chahan_sim_triangles(const ChahanSim *sim, uint32_t body);    /* 3 indices per triangle */
 double chahan_sim_spacing_m(const ChahanSim *sim, uint32_t body);             /* H_m, m */
@@ -113,6 +115,13 @@ const float *chahan_sim_ff_particles(const ChahanSim *sim);
  * world m. Its volume is part of volumes[2] (air). */
 uint32_t chahan_sim_air_count(const ChahanSim *sim);
 const float *chahan_sim_air_particles(const ChahanSim *sim);
+
+/* The scene the simulation runs in (serving, container, lattice, model, parameters, seed) at
+ * hz steps per second, as a recording header's "scene" JSON object: write it, then read the
+ * text. Refuses hz outside 10..10000. The text lives until the next write or free. */
+int32_t chahan_sim_write_scene(ChahanSim *sim, double hz);
+const char *chahan_sim_scene_json(const ChahanSim *sim);
+uint32_t chahan_sim_scene_json_len(const ChahanSim *sim);
 
 /* Bytes for passing a recording in: allocate, write UTF-8 JSON Lines, call, free. */
 uint8_t *chahan_alloc(uint32_t len);
@@ -170,6 +179,30 @@ uint32_t chahan_recording_description_len(const ChahanRecording *rec);
 /* The header's "scene" as a JSON object text (only the fields it gives), empty without one. */
 const char *chahan_recording_scene_json(const ChahanRecording *rec);
 uint32_t chahan_recording_scene_json_len(const ChahanRecording *rec);
+
+/* A recording to write: count samples of stride doubles (8, or 15 with tool 1 spatula or
+ * 2 ladle), a UTF-8 description and the header's scene JSON (len 0 for none). Never returns
+ * NULL; it is refused (chahan_recording_status, chahan_recording_error: "sample K: what is
+ * wrong") unless the parser above would read it back. */
+ChahanRecording *chahan_recording_new(const double *samples, uint32_t count, uint32_t stride,
+                                      uint32_t tool, const uint8_t *description,
+                                      uint32_t description_len, const uint8_t *scene_json,
+                                      uint32_t scene_json_len);
+/* The recording as JSON Lines, exactly as `chahan` writes it (NULL if refused); the length is
+ * valid after the pointer was asked for. */
+const char *chahan_recording_jsonl(const ChahanRecording *rec);
+uint32_t chahan_recording_jsonl_len(const ChahanRecording *rec);
+/* What `chahan replay` steps through: the pan's (and the tool's) pose at t_s, interpolated
+ * between samples and held outside them, 7 doubles to out; the last sample's time; the
+ * number of steps of 1/hz that cover the recording. A non-finite t_s, hz outside 10..10000 or
+ * a tool pose of a recording without a tool is CHAHAN_E_INVALID_ARGUMENT, and
+ * chahan_recording_last_error() says why. */
+int32_t chahan_recording_pose_at(const ChahanRecording *rec, double t_s, double *out);
+int32_t chahan_recording_tool_pose_at(const ChahanRecording *rec, double t_s, double *out);
+double chahan_recording_duration_s(const ChahanRecording *rec);
+int64_t chahan_recording_step_count(const ChahanRecording *rec, double hz);
+const char *chahan_recording_last_error(const ChahanRecording *rec);
+uint32_t chahan_recording_last_error_len(const ChahanRecording *rec);
 
 #ifdef __cplusplus
 }

@@ -10,6 +10,7 @@
 
 use std::cell::RefCell;
 
+use chahan::recorded_scene::{RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
 use chahan::recording;
 use chahan::replay;
 use chahan::{Container, LatticeSpec, Model, PanPose, Params, Quat, SimConfig, Simulation, Vec3};
@@ -19,6 +20,12 @@ pub const OK: i32 = 0;
 pub const E_INVALID_ARGUMENT: i32 = -1;
 pub const E_NULL: i32 = -2;
 pub const E_PARSE: i32 = -3;
+
+/// Container presets by ABI code (`CHAHAN_CONTAINER_*`), by the names a recording's scene
+/// gives them (`Container::preset`).
+pub const CONTAINERS: [&str; 3] = ["round-pan", "square-tray", "baking-dish"];
+/// Models by ABI code (`CHAHAN_MODEL_*`); `Model::name` is what a scene and the CLI call them.
+pub const MODELS: [Model; 3] = [Model::Thesis, Model::ThesisStrict, Model::LatticeOnly];
 
 /// Parameter ids of `chahan_sim_set_param`.
 pub const PARAM_REPOSE_ANGLE_DEG: u32 = 0;
@@ -71,6 +78,8 @@ pub struct Handle {
     bodies: [BodyBuffers; 3],
     volumes: [f64; 5],
     error: String,
+    /// The last `chahan_sim_write_scene`'s JSON text.
+    scene: String,
 }
 
 impl Handle {
@@ -85,6 +94,7 @@ impl Handle {
             bodies,
             volumes: [0.0; 5],
             error: String::new(),
+            scene: String::new(),
         };
         h.refresh();
         h
@@ -127,13 +137,14 @@ pub fn config(
     seed: u32,
     volume_m3: f64,
 ) -> Result<SimConfig, String> {
-    let container = match container {
-        0 => Container::round_pan(),
-        1 => Container::square_tray(),
-        2 => Container::baking_dish(),
-        c => {
+    let container = match CONTAINERS
+        .get(container as usize)
+        .and_then(|n| Container::preset(n))
+    {
+        Some(c) => c,
+        None => {
             return Err(format!(
-                "unknown container preset {c} (0 round pan, 1 square tray, 2 baking dish)"
+                "unknown container preset {container} (0 round pan, 1 square tray, 2 baking dish)"
             ))
         }
     };
@@ -156,13 +167,11 @@ pub fn config(
         },
         k => return Err(format!("unknown lattice kind {k} (0 ring, 1 square)")),
     };
-    let model = match model {
-        0 => Model::Thesis,
-        1 => Model::ThesisStrict,
-        2 => Model::LatticeOnly,
-        m => {
+    let model = match MODELS.get(model as usize) {
+        Some(&m) => m,
+        None => {
             return Err(format!(
-                "unknown model {m} (0 thesis, 1 thesis-strict, 2 lattice-only)"
+                "unknown model {model} (0 thesis, 1 thesis-strict, 2 lattice-only)"
             ))
         }
     };
@@ -395,6 +404,52 @@ pub unsafe extern "C" fn chahan_sim_teleport(
     h.report(result)
 }
 
+/// The scene this simulation runs in (serving, container, lattice, model, parameters, seed)
+/// at `hz` steps a second, as a recording header's `"scene"` (`RecordedScene::to_json`), so a
+/// recording made here replays in it: read it with `chahan_sim_scene_json`.
+pub fn scene_of(sim: &Simulation, hz: f64) -> Result<RecordedScene, String> {
+    if !(MIN_STEP_HZ..=MAX_STEP_HZ).contains(&hz) {
+        return Err(format!(
+            "step rate {hz} Hz must be between {MIN_STEP_HZ} and {MAX_STEP_HZ}"
+        ));
+    }
+    let c = sim.config();
+    let container = CONTAINERS
+        .iter()
+        .find(|n| Container::preset(n).as_ref() == Some(&c.container))
+        .ok_or("the container is not one of the presets a scene can name")?;
+    Ok(RecordedScene {
+        volume_m3: Some(c.volume_m3),
+        container: Some(container.to_string()),
+        lattice: Some(c.lattice),
+        model: Some(c.model),
+        repose_angle_deg: Some(c.params.repose_angle_rad.to_degrees()),
+        mu_static: Some(c.params.mu_static),
+        mu_kinetic: Some(c.params.mu_kinetic),
+        seed: Some(c.seed),
+        hz: Some(hz),
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_write_scene(sim: *mut Handle, hz: f64) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    match scene_of(&h.sim, hz) {
+        Ok(scene) => {
+            h.scene = scene.to_json();
+            OK
+        }
+        Err(e) => {
+            h.error = e;
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+sim_getter!(chahan_sim_scene_json -> *const u8, std::ptr::null(), |h| h.scene.as_ptr());
+sim_getter!(chahan_sim_scene_json_len -> u32, 0, |h| h.scene.len() as u32);
+
 sim_getter!(chahan_sim_last_error -> *const u8, std::ptr::null(), |h| h.error.as_ptr());
 sim_getter!(chahan_sim_last_error_len -> u32, 0, |h| h.error.len() as u32);
 
@@ -403,6 +458,12 @@ sim_getter!(chahan_sim_step_time_s -> f64, f64::NAN, |h| h.sim.time_s());
 
 body_getter!(chahan_sim_lattice_len -> u32, 0, heap |heap| heap.lattice.len() as u32);
 body_getter!(chahan_sim_lattice_xz -> *const f32, std::ptr::null(), body |b| b.xz.as_ptr());
+body_getter!(
+    /// The rice heights the model computes with (f64, m), not the drawn mesh's.
+    chahan_sim_height -> *const f64, std::ptr::null(), heap |heap| heap.height_m.as_ptr());
+body_getter!(
+    /// The floor area each lattice point stands for, m² (equal for every point).
+    chahan_sim_cell_area_m2 -> f64, f64::NAN, heap |heap| heap.lattice.cell_area_m2);
 body_getter!(chahan_sim_mesh_height -> *const f32, std::ptr::null(), heap |heap| heap.mesh_height_m.as_ptr());
 body_getter!(chahan_sim_triangle_count -> u32, 0, body |b| (b.triangles.len() / 3) as u32);
 body_getter!(chahan_sim_triangles -> *const u32, std::ptr::null(), body |b| b.triangles.as_ptr());
@@ -729,23 +790,26 @@ pub const RECORDING_STRIDE: u32 = 8;
 /// Doubles per sample with a tool: the above, then tpx, tpy, tpz, tqx, tqy, tqz, tqw.
 pub const RECORDING_STRIDE_TOOL: u32 = 15;
 
-/// The opaque handle behind `ChahanRecording*`: a parsed recording flattened for reading, or
-/// the parser's refusal.
+/// The opaque handle behind `ChahanRecording*`: a recording (parsed, or built from samples to
+/// be written) flattened for reading, or the refusal.
 pub struct RecordingHandle {
-    /// `RecordingError`'s Display ("line N: ..."), empty when the recording parsed.
+    /// The recording itself: what `pose_at`, `step_count` and `to_jsonl` run on.
+    recording: Option<recording::Recording>,
+    /// Why it was refused ("line N: ..." for a parse), empty when it was not.
     error: String,
     /// The 1-based line the error names, 0 when the recording parsed.
     error_line: u32,
+    /// Why the last call on an accepted recording failed (a NaN time, a rate out of range).
+    call_error: RefCell<String>,
     samples: Vec<f64>,
-    count: u32,
     stride: u32,
-    tool: u32,
-    description: String,
     /// The header's scene as JSON text (`RecordedScene::to_json`), empty without one.
     scene: String,
+    /// `Recording::to_jsonl`, written on first request.
+    jsonl: RefCell<String>,
 }
 
-fn flatten(rec: &recording::Recording) -> RecordingHandle {
+fn accepted(rec: recording::Recording) -> RecordingHandle {
     let stride = if rec.tool.is_some() {
         RECORDING_STRIDE_TOOL
     } else {
@@ -761,49 +825,194 @@ fn flatten(rec: &recording::Recording) -> RecordingHandle {
         }
     }
     RecordingHandle {
+        scene: rec.scene.as_ref().map_or(String::new(), |s| s.to_json()),
+        recording: Some(rec),
         error: String::new(),
         error_line: 0,
+        call_error: RefCell::new(String::new()),
         samples,
-        count: rec.samples.len() as u32,
         stride,
-        tool: rec.tool.map_or(0, |t| t.code()),
-        description: rec.description.clone(),
-        scene: rec.scene.as_ref().map_or(String::new(), |s| s.to_json()),
+        jsonl: RefCell::new(String::new()),
     }
 }
 
 fn refused(error: String, line: u32) -> RecordingHandle {
     RecordingHandle {
+        recording: None,
         error,
         error_line: line,
+        call_error: RefCell::new(String::new()),
         samples: Vec::new(),
-        count: 0,
         stride: RECORDING_STRIDE,
-        tool: 0,
-        description: String::new(),
         scene: String::new(),
+        jsonl: RefCell::new(String::new()),
+    }
+}
+
+impl RecordingHandle {
+    /// The accepted recording, or `Err` with the reason kept for `chahan_recording_last_error`.
+    fn check_call(&self, what: &str, time_or_rate: f64) -> Result<&recording::Recording, i32> {
+        let fail = |msg: String| {
+            *self.call_error.borrow_mut() = msg;
+        };
+        let Some(rec) = &self.recording else {
+            fail(format!("{what} on a refused recording ({})", self.error));
+            return Err(E_PARSE);
+        };
+        if !time_or_rate.is_finite() {
+            fail(format!("{what}: {time_or_rate} is not a finite number"));
+            return Err(E_INVALID_ARGUMENT);
+        }
+        Ok(rec)
     }
 }
 
 /// Parses `text` as `chahan replay` does; the handle holds the recording or the refusal.
 pub fn parse_recording(text: &str) -> RecordingHandle {
     match recording::parse(text) {
-        Ok(rec) => flatten(&rec),
+        Ok(rec) => accepted(rec),
         Err(e) => refused(e.to_string(), e.line as u32),
     }
+}
+
+/// Builds the recording a writer means to save, refused unless the model's own parser reads
+/// it back: so a page can only write files that `chahan replay` accepts. `samples` is
+/// `stride` doubles a sample (as `chahan_recording_samples`), `scene_json` the header's scene
+/// (empty for none).
+pub fn build_recording(
+    samples: &[f64],
+    stride: u32,
+    tool: u32,
+    description: &str,
+    scene_json: &str,
+) -> RecordingHandle {
+    let tool = match tool {
+        0 => None,
+        k => match chahan::tool::ToolKind::from_code(k) {
+            Some(t) => Some(t),
+            None => {
+                return refused(
+                    format!("unknown tool kind {k} (0 none, 1 spatula, 2 ladle)"),
+                    0,
+                )
+            }
+        },
+    };
+    let expected = if tool.is_some() {
+        RECORDING_STRIDE_TOOL
+    } else {
+        RECORDING_STRIDE
+    };
+    if stride != expected {
+        return refused(
+            format!(
+                "a recording {} a tool has {expected} doubles a sample, got stride {stride}",
+                if tool.is_some() { "with" } else { "without" }
+            ),
+            0,
+        );
+    }
+    if let Some(i) = samples.iter().position(|v| !v.is_finite()) {
+        let k = i / stride as usize;
+        return refused(
+            format!(
+                "sample {k}: value {} is {}, not a finite number",
+                i % stride as usize,
+                samples[i]
+            ),
+            0,
+        );
+    }
+    let scene = if scene_json.trim().is_empty() {
+        None
+    } else {
+        let value: serde_json::Value = match serde_json::from_str(scene_json) {
+            Ok(v) => v,
+            Err(e) => return refused(format!("scene is not JSON: {e}"), 0),
+        };
+        match RecordedScene::from_json(&value) {
+            Ok(s) => Some(s),
+            Err(e) => return refused(format!("{}: {}", e.field, e.message), 0),
+        }
+    };
+    let pose = |s: &[f64]| pose_from(&[s[0], s[1], s[2], s[3], s[4], s[5], s[6]]);
+    let rec = recording::Recording {
+        description: description.to_string(),
+        samples: samples
+            .chunks_exact(stride as usize)
+            .map(|s| recording::Sample {
+                time_s: s[0],
+                pose: pose(&s[1..8]),
+                tool: tool.map(|_| pose(&s[8..15])),
+            })
+            .collect(),
+        scene,
+        tool,
+    };
+    // The one validator: what the parser refuses here it would refuse when read back.
+    let text = rec.to_jsonl();
+    match recording::parse(&text) {
+        Ok(_) => {
+            let h = accepted(rec);
+            *h.jsonl.borrow_mut() = text;
+            h
+        }
+        Err(e) if e.line >= 2 => refused(format!("sample {}: {}", e.line - 2, e.kind), 0),
+        Err(e) => refused(format!("header: {}", e.kind), 0),
+    }
+}
+
+unsafe fn text_arg(ptr: *const u8, len: u32) -> Option<String> {
+    if len == 0 {
+        return Some(String::new());
+    }
+    if ptr.is_null() {
+        return None;
+    }
+    Some(String::from_utf8_lossy(std::slice::from_raw_parts(ptr, len as usize)).into_owned())
 }
 
 /// Parses a recording (UTF-8 JSON Lines; invalid sequences read as U+FFFD). Never null:
 /// `chahan_recording_status` says whether it parsed. Free with `chahan_recording_free`.
 #[no_mangle]
 pub unsafe extern "C" fn chahan_recording_parse(text: *const u8, len: u32) -> *mut RecordingHandle {
-    let h = if text.is_null() && len > 0 {
-        refused("null recording pointer".into(), 0)
-    } else if text.is_null() {
-        parse_recording("")
+    let h = match text_arg(text, len) {
+        Some(t) => parse_recording(&t),
+        None => refused("null recording pointer".into(), 0),
+    };
+    Box::into_raw(Box::new(h))
+}
+
+/// Builds a recording to write (`build_recording`). Never null; check `chahan_recording_status`.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn chahan_recording_new(
+    samples: *const f64,
+    count: u32,
+    stride: u32,
+    tool: u32,
+    description: *const u8,
+    description_len: u32,
+    scene_json: *const u8,
+    scene_json_len: u32,
+) -> *mut RecordingHandle {
+    let values = if count == 0 || stride == 0 {
+        Some(&[][..])
+    } else if samples.is_null() {
+        None
     } else {
-        let bytes = std::slice::from_raw_parts(text, len as usize);
-        parse_recording(&String::from_utf8_lossy(bytes))
+        Some(std::slice::from_raw_parts(
+            samples,
+            count as usize * stride as usize,
+        ))
+    };
+    let h = match (
+        values,
+        text_arg(description, description_len),
+        text_arg(scene_json, scene_json_len),
+    ) {
+        (Some(v), Some(d), Some(s)) => build_recording(v, stride, tool, &d, &s),
+        _ => refused("null samples, description or scene pointer".into(), 0),
     };
     Box::into_raw(Box::new(h))
 }
@@ -820,14 +1029,14 @@ pub unsafe extern "C" fn chahan_recording_free(rec: *mut RecordingHandle) {
 pub unsafe extern "C" fn chahan_recording_status(rec: *const RecordingHandle) -> i32 {
     match rec.as_ref() {
         None => E_NULL,
-        Some(h) if h.error.is_empty() => OK,
+        Some(h) if h.recording.is_some() => OK,
         Some(_) => E_PARSE,
     }
 }
 recording_getter!(chahan_recording_error -> *const u8, std::ptr::null(), |h| h.error.as_ptr());
 recording_getter!(chahan_recording_error_len -> u32, 0, |h| h.error.len() as u32);
 recording_getter!(chahan_recording_error_line -> u32, 0, |h| h.error_line);
-recording_getter!(chahan_recording_sample_count -> u32, 0, |h| h.count);
+recording_getter!(chahan_recording_sample_count -> u32, 0, |h| h.recording.as_ref().map_or(0, |r| r.samples.len() as u32));
 recording_getter!(
     /// Doubles per sample: 8 without a tool, 15 with one.
     chahan_recording_sample_stride -> u32, 0, |h| h.stride);
@@ -841,11 +1050,108 @@ pub unsafe extern "C" fn chahan_recording_samples(rec: *const RecordingHandle) -
 }
 recording_getter!(
     /// 0 none, 1 spatula, 2 ladle (as `chahan_sim_set_tool`).
-    chahan_recording_tool_kind -> u32, 0, |h| h.tool);
-recording_getter!(chahan_recording_description -> *const u8, std::ptr::null(), |h| h.description.as_ptr());
-recording_getter!(chahan_recording_description_len -> u32, 0, |h| h.description.len() as u32);
+    chahan_recording_tool_kind -> u32, 0, |h| h.recording.as_ref().and_then(|r| r.tool).map_or(0, |t| t.code()));
+recording_getter!(chahan_recording_description -> *const u8, std::ptr::null(), |h| h.recording.as_ref().map_or(std::ptr::null(), |r| r.description.as_ptr()));
+recording_getter!(chahan_recording_description_len -> u32, 0, |h| h.recording.as_ref().map_or(0, |r| r.description.len() as u32));
 recording_getter!(chahan_recording_scene_json -> *const u8, std::ptr::null(), |h| h.scene.as_ptr());
 recording_getter!(chahan_recording_scene_json_len -> u32, 0, |h| h.scene.len() as u32);
+recording_getter!(
+    /// Why the last pose, step-count or write call on this recording failed.
+    chahan_recording_last_error -> *const u8, std::ptr::null(), |h| h.call_error.borrow().as_ptr());
+recording_getter!(chahan_recording_last_error_len -> u32, 0, |h| h.call_error.borrow().len() as u32);
+recording_getter!(
+    /// `Recording::duration_s`: the last sample's time, s (0 when refused).
+    chahan_recording_duration_s -> f64, 0.0, |h| h.recording.as_ref().map_or(0.0, |r| r.duration_s()));
+
+/// Writes `pose` (7 doubles) to `out`.
+unsafe fn write_pose(out: *mut f64, pose: &PanPose) {
+    std::ptr::copy_nonoverlapping(pose_array(pose).as_ptr(), out, 7);
+}
+
+/// `Recording::pose_at`: the pan's pose at `t_s` (7 doubles to `out`), as `chahan replay` feeds it.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_recording_pose_at(
+    rec: *const RecordingHandle,
+    t_s: f64,
+    out: *mut f64,
+) -> i32 {
+    let Some(h) = rec.as_ref() else { return E_NULL };
+    if out.is_null() {
+        return E_NULL;
+    }
+    match h.check_call("pose_at time", t_s) {
+        Ok(r) => {
+            write_pose(out, &r.pose_at(t_s));
+            OK
+        }
+        Err(code) => code,
+    }
+}
+
+/// `Recording::tool_pose_at`: the tool's pose at `t_s`; `E_INVALID_ARGUMENT` without a tool.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_recording_tool_pose_at(
+    rec: *const RecordingHandle,
+    t_s: f64,
+    out: *mut f64,
+) -> i32 {
+    let Some(h) = rec.as_ref() else { return E_NULL };
+    if out.is_null() {
+        return E_NULL;
+    }
+    match h.check_call("tool_pose_at time", t_s) {
+        Ok(r) => match r.tool_pose_at(t_s) {
+            Some(p) => {
+                write_pose(out, &p);
+                OK
+            }
+            None => {
+                *h.call_error.borrow_mut() = "the recording has no tool".into();
+                E_INVALID_ARGUMENT
+            }
+        },
+        Err(code) => code,
+    }
+}
+
+/// `replay::step_count`: the steps of 1/`hz` that cover the recording, or a negative status
+/// for a rate `chahan replay` refuses.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_recording_step_count(rec: *const RecordingHandle, hz: f64) -> i64 {
+    let Some(h) = rec.as_ref() else {
+        return E_NULL as i64;
+    };
+    match h.check_call("step rate", hz) {
+        Ok(_) if !(MIN_STEP_HZ..=MAX_STEP_HZ).contains(&hz) => {
+            *h.call_error.borrow_mut() =
+                format!("step rate {hz} Hz must be between {MIN_STEP_HZ} and {MAX_STEP_HZ}");
+            E_INVALID_ARGUMENT as i64
+        }
+        Ok(r) => replay::step_count(r, hz) as i64,
+        Err(code) => code as i64,
+    }
+}
+
+/// `Recording::to_jsonl`: the recording as the CLI writes it (null when refused).
+#[no_mangle]
+pub unsafe extern "C" fn chahan_recording_jsonl(rec: *const RecordingHandle) -> *const u8 {
+    let Some(h) = rec.as_ref() else {
+        return std::ptr::null();
+    };
+    let Some(r) = &h.recording else {
+        return std::ptr::null();
+    };
+    let mut text = h.jsonl.borrow_mut();
+    if text.is_empty() {
+        *text = r.to_jsonl();
+    }
+    text.as_ptr()
+}
+/// Bytes of `chahan_recording_jsonl` (call that first).
+#[no_mangle]
+pub unsafe extern "C" fn chahan_recording_jsonl_len(rec: *const RecordingHandle) -> u32 {
+    rec.as_ref().map_or(0, |h| h.jsonl.borrow().len() as u32)
+}
 
 #[cfg(test)]
 mod recording_abi_tests {
@@ -909,5 +1215,162 @@ mod recording_abi_tests {
             assert_eq!(chahan_recording_status(n), E_PARSE);
             chahan_recording_free(n);
         }
+    }
+    fn shipped(name: &str) -> String {
+        std::fs::read_to_string(format!(
+            "{}/../../recordings/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn pose_at_and_step_count_are_the_models_own_bit_for_bit() {
+        let text = shipped("spatula-push.jsonl");
+        let model = recording::parse(&text).unwrap();
+        unsafe {
+            let r = chahan_recording_parse(text.as_ptr(), text.len() as u32);
+            assert_eq!(
+                chahan_recording_step_count(r, 120.0),
+                replay::step_count(&model, 120.0) as i64
+            );
+            assert_eq!(chahan_recording_duration_s(r), model.duration_s());
+            let mut out = [0.0; 7];
+            for k in 0..=1500 {
+                let t = k as f64 / 137.0;
+                assert_eq!(chahan_recording_pose_at(r, t, out.as_mut_ptr()), OK);
+                assert_eq!(out, pose_array(&model.pose_at(t)), "pan pose at {t} s");
+                assert_eq!(chahan_recording_tool_pose_at(r, t, out.as_mut_ptr()), OK);
+                assert_eq!(
+                    out,
+                    pose_array(&model.tool_pose_at(t).unwrap()),
+                    "tool pose at {t} s"
+                );
+            }
+            chahan_recording_free(r);
+        }
+    }
+
+    #[test]
+    fn a_nan_time_or_a_rate_out_of_range_is_refused_with_a_reason() {
+        let text = shipped("tip-out.jsonl");
+        unsafe {
+            let r = chahan_recording_parse(text.as_ptr(), text.len() as u32);
+            let mut out = [0.0; 7];
+            let err = || {
+                text_of(
+                    chahan_recording_last_error(r),
+                    chahan_recording_last_error_len(r),
+                )
+            };
+            assert_eq!(
+                chahan_recording_pose_at(r, f64::NAN, out.as_mut_ptr()),
+                E_INVALID_ARGUMENT
+            );
+            assert_eq!(err(), "pose_at time: NaN is not a finite number");
+            assert_eq!(
+                chahan_recording_step_count(r, 5.0),
+                E_INVALID_ARGUMENT as i64
+            );
+            assert!(err().contains("step rate 5 Hz"), "{}", err());
+            assert_eq!(
+                chahan_recording_tool_pose_at(r, 0.0, out.as_mut_ptr()),
+                E_INVALID_ARGUMENT
+            );
+            assert_eq!(err(), "the recording has no tool");
+            chahan_recording_free(r);
+        }
+    }
+
+    #[test]
+    fn a_built_recording_is_written_as_the_cli_writes_it() {
+        let text = shipped("scoop-to-plate.jsonl");
+        unsafe {
+            let p = chahan_recording_parse(text.as_ptr(), text.len() as u32);
+            let (n, stride) = (
+                chahan_recording_sample_count(p),
+                chahan_recording_sample_stride(p),
+            );
+            let samples =
+                std::slice::from_raw_parts(chahan_recording_samples(p), (n * stride) as usize);
+            let desc = text_of(
+                chahan_recording_description(p),
+                chahan_recording_description_len(p),
+            );
+            let scene = text_of(
+                chahan_recording_scene_json(p),
+                chahan_recording_scene_json_len(p),
+            );
+            let b = chahan_recording_new(
+                samples.as_ptr(),
+                n,
+                stride,
+                chahan_recording_tool_kind(p),
+                desc.as_ptr(),
+                desc.len() as u32,
+                scene.as_ptr(),
+                scene.len() as u32,
+            );
+            assert_eq!(chahan_recording_status(b), OK);
+            let ptr = chahan_recording_jsonl(b);
+            let written = text_of(ptr, chahan_recording_jsonl_len(b));
+            assert_eq!(written, recording::parse(&text).unwrap().to_jsonl());
+            chahan_recording_free(b);
+            chahan_recording_free(p);
+        }
+    }
+
+    #[test]
+    fn a_recording_the_parser_would_refuse_is_not_written() {
+        let mut samples = vec![0.0, 0.0, 0.15, 0.0, 0.0, 0.0, 0.0, 1.0];
+        samples.extend([0.1, 0.0, 0.15, 0.0, 0.0, 0.0, 0.0, 2.0]);
+        let r = build_recording(&samples, 8, 0, "", "");
+        assert!(
+            r.error.starts_with("sample 1: quaternion is not unit"),
+            "{}",
+            r.error
+        );
+        samples[9] = f64::NAN;
+        let r = build_recording(&samples, 8, 0, "", "");
+        assert_eq!(r.error, "sample 1: value 1 is NaN, not a finite number");
+        let r = build_recording(&samples[..8], 8, 0, "", r#"{"model":"lattice-only [14]"}"#);
+        assert!(
+            r.error.starts_with("scene.model: \"lattice-only [14]\""),
+            "{}",
+            r.error
+        );
+    }
+
+    #[test]
+    fn a_simulations_scene_names_its_model_and_replays_in_it() {
+        for (code, model) in MODELS.iter().enumerate() {
+            let cfg = config(2, 0, 10.0, code as u32, 4, 0.0007).unwrap();
+            let sim = Simulation::new(cfg).unwrap();
+            let scene = scene_of(&sim, 120.0).unwrap();
+            let json = scene.to_json();
+            assert!(
+                json.contains(&format!("\"model\":\"{}\"", model.name())),
+                "{json}"
+            );
+            assert!(json.contains("\"container\":\"baking-dish\""), "{json}");
+            let mut back = SimConfig::default();
+            RecordedScene::from_json(&serde_json::from_str(&json).unwrap())
+                .unwrap()
+                .apply(&mut back);
+            let c = sim.config();
+            assert_eq!(
+                (
+                    back.model,
+                    back.lattice,
+                    back.seed,
+                    back.volume_m3,
+                    &back.container
+                ),
+                (c.model, c.lattice, c.seed, c.volume_m3, &c.container)
+            );
+            assert_eq!(back.params.repose_angle_rad, c.params.repose_angle_rad);
+        }
+        let sim = Simulation::new(SimConfig::default()).unwrap();
+        assert!(scene_of(&sim, f64::NAN).is_err());
     }
 }

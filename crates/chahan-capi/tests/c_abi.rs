@@ -141,3 +141,46 @@ fn a_c_program_linked_against_the_shared_library_creates_steps_and_reads_buffers
         "{text}"
     );
 }
+
+/// The `chahan_*` functions `include/chahan.h` declares (a name followed by `(`).
+fn header_functions() -> std::collections::BTreeSet<String> {
+    let header = std::fs::read_to_string(crate_dir().join("include/chahan.h")).unwrap();
+    let mut names = std::collections::BTreeSet::new();
+    for (i, _) in header.match_indices("chahan_") {
+        let rest = &header[i..];
+        let end = rest
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len());
+        if rest[end..].trim_start().starts_with('(') {
+            names.insert(rest[..end].to_string());
+        }
+    }
+    names
+}
+
+#[test]
+fn the_header_declares_exactly_the_functions_the_shared_library_exports() {
+    let lib = profile_dir().join("libchahan.so");
+    let symbols = run(
+        Command::new("nm").args(["-D", "--defined-only"]).arg(&lib),
+        "listing libchahan.so's symbols",
+    );
+    let exported: std::collections::BTreeSet<String> = symbols
+        .lines()
+        .filter_map(|l| l.split_whitespace().last())
+        .filter(|n| n.starts_with("chahan_"))
+        .map(str::to_string)
+        .collect();
+    let declared = header_functions();
+    let undeclared: Vec<_> = exported.difference(&declared).collect();
+    let missing: Vec<_> = declared.difference(&exported).collect();
+    assert!(
+        undeclared.is_empty() && missing.is_empty(),
+        "chahan.h and libchahan.so disagree: exported but not declared {undeclared:?}; declared but not exported {missing:?}"
+    );
+    assert!(
+        declared.len() > 60,
+        "only {} functions found",
+        declared.len()
+    );
+}
