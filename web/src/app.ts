@@ -10,9 +10,9 @@
  */
 import * as THREE from 'three';
 import type GUI from 'lil-gui';
-import { Body, type ChahanModule, type ChahanSim, type Pose, Param, type Volumes } from './wasm/chahan';
-import { Container, Model, MODEL_NAMES, RECORDING_TOOL_NAMES } from './wasm/abi';
-import { DEFAULT_LATTICE, LATTICE_PRESETS, latticePreset, MODEL_OPTIONS } from './sim/presets';
+import { Body, type ChahanModule, type ChahanSim, type ModelRecording, type Pose, Param, type Volumes } from './wasm/chahan';
+import { Container, findModel, Model } from './wasm/abi';
+import { DEFAULT_LATTICE, LATTICE_PRESETS, latticePreset } from './sim/presets';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
@@ -22,10 +22,8 @@ import { GamepadInput } from './input/gamepad';
 import { PhoneInput } from './input/phone';
 import { HANDLE_OFFSET, XRInput } from './input/xr';
 import { WiimoteInput } from './input/wiimote';
-import type { Recording } from './recording/format';
-import { RecordingPlayer } from './recording/player';
 import { Recorder } from './recording/recorder';
-import { recordedScene, settingsFromScene } from './recording/scene';
+import { settingsFromScene } from './recording/scene';
 import { buildKitchen, makeEnvironment, makeKitchenTextures, type KitchenTextures } from './scene/kitchen';
 import { SimView } from './scene/sim-view';
 import { ToolView } from './scene/tool-mesh';
@@ -104,10 +102,10 @@ export class App {
   readonly settings: Settings;
   private recorder: Recorder | null = null;
   /**
-   * The replay in progress: its player, the steps taken (`k`: the pose after step k is
-   * sample(k·dt), as in replay.rs) and to take, and its tool (0: none).
+   * The replay in progress: the recording the model holds, the steps taken (`k`: the pose after
+   * step k is poseAt(k·dt), as in replay.rs) and to take, and its tool (0: none).
    */
-  private player: { player: RecordingPlayer; k: number; steps: number; name: string; tool: ToolKindCode } | null = null;
+  private player: { recording: ModelRecording; k: number; steps: number; name: string; tool: ToolKindCode } | null = null;
   private gui: GUI | null = null;
   /** The last replay that ran to its end: its name, steps and the volumes after its last step. */
   lastReplay: { name: string; steps: number; volumes: Volumes } | null = null;
@@ -246,19 +244,20 @@ export class App {
     this.signature = signature;
     for (const w of this.worlds) this.disposeWorld(w);
     this.worlds = [];
-    const model = MODEL_OPTIONS[this.settings.model] ?? Model.Thesis;
+    const model = findModel({ label: this.settings.model })?.code ?? Model.Thesis;
+    const name = (code: Model) => findModel({ code })!.name;
     try {
-      this.worlds.push(this.createWorld(model, MODEL_NAMES[model]));
+      this.worlds.push(this.createWorld(model, name(model)));
       if (this.settings.compare) {
         const other = model === Model.LatticeOnly ? Model.Thesis : Model.LatticeOnly;
-        this.worlds.push(this.createWorld(other, MODEL_NAMES[other]));
+        this.worlds.push(this.createWorld(other, name(other)));
       }
     } catch (e) {
       this.hud.showError(`Could not create the simulation: ${(e as Error).message}`);
       if (this.worlds.length === 0) {
         // Fall back to the defaults so the page keeps working.
         this.settings.lattice = DEFAULT_LATTICE;
-        this.worlds.push(this.createWorld(Model.Thesis, MODEL_NAMES[Model.Thesis]));
+        this.worlds.push(this.createWorld(Model.Thesis, name(Model.Thesis)));
       }
     }
     this.worlds[0]!.scene.add(this.vrPanel.mesh);
@@ -437,8 +436,8 @@ export class App {
     if (this.player) {
       // As crates/chahan/src/replay.rs: the tool's pose, then the step to the pan's pose at k·dt.
       const t = ++this.player.k * h;
-      pose = this.player.player.sample(t);
-      if (this.player.tool !== 0) replayedTool = this.player.player.sampleTool(t);
+      pose = this.player.recording.poseAt(t);
+      if (this.player.tool !== 0) replayedTool = this.player.recording.toolPoseAt(t);
       this.driver.snapTo(pose);
       if (this.player.k >= this.player.steps) {
         toast(`Replay of ${this.player.name} finished.`);
@@ -491,7 +490,7 @@ export class App {
   private platingNow(): PlatingReport {
     const sim = this.primary.sim;
     const plate = sim.body(Body.Plate);
-    return platingReport(sim.volumes(), plate.meshHeight.subarray(0, plate.count), sim.shape(Body.Plate).spacingM);
+    return platingReport(sim.volumes(), plate.height, sim.shape(Body.Plate).cellAreaM2);
   }
 
   private updateHud(now: number): void {
@@ -503,7 +502,7 @@ export class App {
     const w = this.primary;
     const v: Volumes = w.sim.volumes();
     const status = this.player
-      ? `▶ replaying ${this.player.name} (${(this.player.k * SIM_DT).toFixed(1)} / ${this.player.player.duration.toFixed(1)} s)`
+      ? `▶ replaying ${this.player.name} (${(this.player.k * SIM_DT).toFixed(1)} / ${this.player.recording.duration.toFixed(1)} s)`
       : this.recorder
         ? `● recording (${this.recorder.duration.toFixed(1)} s)`
         : '';
@@ -621,34 +620,29 @@ export class App {
       this.recordButton.textContent = '● Record';
       if (rec.length === 0) return;
       const name = `chahan-${new Date().toISOString().replace(/[:.]/g, '-')}.jsonl`;
-      download(name, rec.text(), 'application/x-ndjson');
+      let text: string;
+      try {
+        text = rec.text();
+      } catch (e) {
+        toast(`Could not save the recording: ${(e as Error).message}`, 6000);
+        return;
+      }
+      download(name, text, 'application/x-ndjson');
       toast(`Saved ${rec.length} samples (${rec.duration.toFixed(1)} s) as ${name}.`);
     } else {
       this.stopReplay();
-      const preset = latticePreset(this.settings.lattice);
-      const sim = this.primary.sim;
-      const scene = recordedScene({
-        volumeM3: this.settings.riceML / 1e6, // mL → m³, correctly rounded (800 × 1e-6 is not 0.0008)
-        container: this.settings.container,
-        lattice: preset,
-        model: this.settings.model,
-        reposeDeg: sim.getParam(Param.ReposeAngleDeg),
-        muStatic: sim.getParam(Param.MuStatic),
-        muKinetic: sim.getParam(Param.MuKinetic),
-        seed: this.settings.seed,
-        hz: 1 / SIM_DT,
-      });
-      this.recorder = new Recorder({ hz: 1 / SIM_DT, scene });
+      // The scene as the model runs it (its model, lattice, parameters...), so the file replays in it.
+      this.recorder = new Recorder(this.module, this.primary.sim.sceneJson(1 / SIM_DT));
       this.recordButton.textContent = '■ Stop & download';
     }
   }
 
   /** Replays a recording live: fresh rice, poses from the file at simulation time. */
   startReplay(text: string, name: string): void {
-    let rec: Recording;
+    let rec: ModelRecording;
     try {
       // The model's own parser (as `chahan replay`): it refuses jumps and non-unit quaternions.
-      rec = this.module.parseRecording(text);
+      rec = this.module.openRecording(text);
     } catch (e) {
       toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
       return;
@@ -657,15 +651,13 @@ export class App {
     // parameters, seed), the serving spread evenly, the pan put at the first pose at rest and
     // the tool taken up at its first pose, stepped at the file's poses. So the app shows the run
     // the CLI computes, bit for bit (e2e/08-replay).
-    const { settings, notes } = settingsFromScene(rec.header.scene, LATTICE_PRESETS, 1 / SIM_DT);
+    const { settings, notes } = settingsFromScene(rec.scene, LATTICE_PRESETS, 1 / SIM_DT);
     Object.assign(this.settings, settings);
     this.rebuild();
     this.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
-    const player = new RecordingPlayer(rec);
-    const first = player.sample(0);
-    const firstTool = player.sampleTool(0);
-    const toolCode = Object.entries(RECORDING_TOOL_NAMES).find(([, n]) => n === rec.header.tool)?.[0];
-    const tool: ToolKindCode = firstTool && toolCode ? (Number(toolCode) as ToolKindCode) : 0;
+    const first = rec.poseAt(0);
+    const firstTool = rec.toolPoseAt(0);
+    const tool: ToolKindCode = rec.toolKind;
     try {
       for (const w of this.worlds) w.sim.reset(this.settings.seed);
       // The scene's parameters: rebuild() skips them when nothing structural changed.
@@ -677,17 +669,19 @@ export class App {
       }
     } catch (e) {
       toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
+      rec.free();
       this.resetRice();
       return;
     }
-    this.player = { player, k: 0, steps: player.stepCount(1 / SIM_DT), name, tool };
+    this.player = { recording: rec, k: 0, steps: rec.stepCount(1 / SIM_DT), name, tool };
     this.driver.snapTo(first);
     const also = notes.length > 0 ? ` (${notes.join('; ')})` : '';
-    toast(`Replaying ${name} (${player.duration.toFixed(1)} s)${also}.`, 4000);
+    toast(`Replaying ${name} (${rec.duration.toFixed(1)} s)${also}.`, 4000);
   }
 
   stopReplay(): void {
     if (!this.player) return;
+    this.player.recording.free();
     this.player = null;
     // The pan stays where the replay left it, until a device moves it (see holdHere).
     this.driver.snapTo(this.driver.current());

@@ -15,7 +15,8 @@ import { ChahanModule } from './wasm/chahan';
 import { showFatal } from './ui/messages';
 import { rendererName, webgl2Problem } from './scene/stage';
 import { isSoftwareRenderer, QUALITY_LEVELS } from './scene/quality';
-import { LATTICE_PRESETS, MODEL_OPTIONS } from './sim/presets';
+import { LATTICE_PRESETS } from './sim/presets';
+import { findModel } from './wasm/abi';
 import type { Settings } from './ui/gui';
 
 declare global {
@@ -63,8 +64,8 @@ async function boot(): Promise<void> {
   const lattice = params.get('lattice');
   if (lattice && LATTICE_PRESETS.some((p) => p.key === lattice)) initial.lattice = lattice;
   const model = params.get('model');
-  const modelName = model && Object.keys(MODEL_OPTIONS).find((k) => k === model || k.startsWith(`${model} `));
-  if (modelName) initial.model = modelName;
+  const modelEntry = model ? findModel({ name: model, label: model }) : undefined;
+  if (modelEntry) initial.model = modelEntry.label;
   if (params.get('compare') === '1') initial.compare = true;
   // No ?quality: a software rasteriser (no GPU) starts low (no MSAA, coarse grains, a low rung
   // of adaptive quality); anything else starts high and adapts from there.

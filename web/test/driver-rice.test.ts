@@ -11,7 +11,6 @@ import type { ChahanModule, ChahanSim } from '../src/wasm/chahan';
 import { quatAngle, tiltOf } from '../src/math/pose';
 import { PanControl } from '../src/input/pan-control';
 import { PanDriver } from '../src/input/pan-driver';
-import { RecordingPlayer } from '../src/recording/player';
 import { loadChahan } from './wasm-module';
 
 const H = 1 / 120;
@@ -55,13 +54,13 @@ describe('the driver does not throw the rice', () => {
   it('a replay that ends leaves the rice where the recording left it: the pan holds its last pose', () => {
     // As the app replays (App.simStep / stopReplay): poses from the file, then the driver.
     const text = readFileSync(new URL('../../recordings/tilt-to-spill.jsonl', import.meta.url), 'utf8');
-    const player = new RecordingPlayer(mod.parseRecording(text));
+    const player = mod.openRecording(text);
     const sim = mod.createSim({ volumeM3: SERVING_M3 });
     try {
       const driver = new PanDriver();
       const control = new PanControl();
       for (let k = 1; k <= player.stepCount(1 / H); k++) {
-        const pose = player.sample(k * H);
+        const pose = player.poseAt(k * H);
         driver.snapTo(pose);
         sim.step(H, pose);
       }
@@ -74,6 +73,7 @@ describe('the driver does not throw the rice', () => {
       expect(sim.volumes().pan).toBeCloseTo(atEnd.pan, 12);
     } finally {
       sim.free();
+      player.free();
     }
   });
 });

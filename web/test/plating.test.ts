@@ -13,7 +13,7 @@ describe('platingReport', () => {
     const heights: number[] = [];
     for (let i = -50; i <= 50; i++)
       for (let j = -50; j <= 50; j++) heights.push(Math.max(0, H * (1 - Math.hypot(i * s, j * s) / R)));
-    const r = platingReport(vol(3e-4, 2e-5), heights, s);
+    const r = platingReport(vol(3e-4, 2e-5), heights, s * s); // a square lattice: cells of s²
     expect(r.servedShare).toBeCloseTo(3e-4 / 8e-4, 12);
     expect(r.counterM3).toBe(2e-5);
     expect(r.pileHeightM).toBeCloseTo(H, 12);
@@ -24,15 +24,15 @@ describe('platingReport', () => {
   });
 
   it('ignores empty, negative and NaN points and reports an empty plate as zero', () => {
-    const r = platingReport(vol(0, 0), [0, -1, Number.NaN, PILE_COVER_MIN_M * 0.5], 0.01);
+    const r = platingReport(vol(0, 0), [0, -1, Number.NaN, PILE_COVER_MIN_M * 0.5], 1e-4);
     expect(r.servedShare).toBe(0);
     expect(r.footprintM2).toBe(0);
     expect(r.pileHeightM).toBe(PILE_COVER_MIN_M * 0.5);
-    expect(platingReport({ ...vol(0, 0), initial: 0 }, [], 0.01).servedShare).toBe(0);
+    expect(platingReport({ ...vol(0, 0), initial: 0 }, [], 1e-4).servedShare).toBe(0);
   });
 
   it('describes the result in words with units', () => {
-    const text = describePlating(platingReport(vol(4e-4, 1e-5), [0.03, 0.02], 0.01));
+    const text = describePlating(platingReport(vol(4e-4, 1e-5), [0.03, 0.02], 1e-4));
     expect(text).toContain('50 % served (400 mL)');
     expect(text).toContain('10 mL on the counter');
     expect(text).toContain('3.0 cm high');

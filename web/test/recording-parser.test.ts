@@ -11,7 +11,6 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { RecordingParseError, type ChahanModule } from '../src/wasm/chahan';
-import { serialiseRecording } from '../src/recording/format';
 import { loadChahan } from './wasm-module';
 
 const root = resolve(__dirname, '../..');
@@ -84,8 +83,8 @@ describe('recordings are read by the model\'s own parser', () => {
     const s = rec.samples[rec.samples.length - 1]!;
     expect([s.t, ...s.p, ...s.q]).toEqual([last.t, ...last.p, ...last.q]);
     expect([...s.tool!.p, ...s.tool!.q]).toEqual([...last.tp, ...last.tq]);
-    // and the page's writer gives back a file the parser reads to the same samples
-    expect(mod.parseRecording(serialiseRecording(rec)).samples).toEqual(rec.samples);
+    // and the model's writer gives back the file's own bytes
+    expect(mod.writeRecording(rec)).toBe(text('recordings/scoop-to-plate.jsonl'));
   });
 
   it('leaves no handle or text behind: memory stays put over many parses', () => {

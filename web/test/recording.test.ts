@@ -1,9 +1,8 @@
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { newHeader, serialiseRecording, type Recording } from '../src/recording/format';
-import { RecordingParseError, type ChahanModule } from '../src/wasm/chahan';
+import { newHeader, type Recording } from '../src/recording/format';
+import { ChahanError, Model, RecordingParseError, type ChahanModule } from '../src/wasm/chahan';
 import { loadChahan } from './wasm-module';
-import { RecordingPlayer } from '../src/recording/player';
 import { Recorder } from '../src/recording/recorder';
 import { quatAngle, quatAxisAngle } from '../src/math/pose';
 
@@ -16,47 +15,52 @@ function awkward(n: number): Recording {
     const q = quatAxisAngle([0.3, 1, -0.2], a);
     return { t: i / 120 + 1e-13 * i, p: [Math.sin(i) * 0.1 + 1 / 3, 0.15 + 1e-17 * i, -Math.E * 1e-5] as [number, number, number], q };
   });
-  return { header: newHeader({ description: 'round trip', hz: 120, extra: { nested: [1, 'x'] } }), samples };
+  return { header: newHeader({ description: 'round trip' }), samples };
 }
 
 let mod: ChahanModule;
 beforeAll(async () => {
   mod = await loadChahan();
 });
-/** The model's parser (crates/chahan/src/recording.rs) through chahan.wasm. */
+/** The model's parser and writer (crates/chahan/src/recording.rs) through chahan.wasm. */
 const parseRecording = (text: string): Recording => mod.parseRecording(text);
+const writeRecording = (rec: Recording): string => mod.writeRecording(rec);
 
 describe('recording format', () => {
-  it('reads and writes version 2 (a tool pose per sample) bit exact; shipped v2 files parse', () => {
+  it('reads and writes version 2 (a tool pose per sample) as the CLI does; shipped v2 files parse', () => {
     const text = readFileSync(new URL('../../recordings/scoop-to-plate.jsonl', import.meta.url), 'utf8');
     const rec = parseRecording(text);
     expect(rec.header.tool).toBe('ladle');
     expect(rec.samples.every((s) => s.tool)).toBe(true);
-    // Same numbers back (JavaScript writes some in exponent form where Rust does not).
-    const again = parseRecording(serialiseRecording(rec));
-    expect(again.header.version).toBe(2);
-    expect(again.samples).toEqual(rec.samples);
-    const v1 = parseRecording(readFileSync(new URL('../../recordings/shake.jsonl', import.meta.url), 'utf8'));
-    expect(serialiseRecording(v1).startsWith('{"format":"chahan-recording","version":1,')).toBe(true);
-    expect(v1.samples.some((s) => s.tool)).toBe(false);
+    // The model writes the shipped file's own bytes (the CLI wrote it with Recording::to_jsonl).
+    expect(writeRecording(rec)).toBe(text);
+    const shake = readFileSync(new URL('../../recordings/shake.jsonl', import.meta.url), 'utf8');
+    expect(writeRecording(parseRecording(shake)).startsWith('{"format":"chahan-recording","version":1,')).toBe(true);
     const stray = HEADER + '\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1],"tp":[0,0,0],"tq":[0,0,0,1]}\n';
     expect(() => parseRecording(stray)).toThrow(/no "tool" in the header/);
   });
-  it('serialise → parse is bit exact and keeps extra header fields', () => {
+  it('write → parse is bit exact', () => {
     const rec = awkward(500);
-    const back = parseRecording(serialiseRecording(rec));
+    const back = parseRecording(writeRecording(rec));
     expect(back.samples).toEqual(rec.samples);
     for (let i = 0; i < rec.samples.length; i++) {
       expect(Object.is(back.samples[i]!.p[0], rec.samples[i]!.p[0])).toBe(true);
     }
     expect(back.header.description).toBe('round trip');
-    expect(back.header.extra).toEqual({ nested: [1, 'x'] });
   });
-  it('parse → serialise → parse is stable, header first in the documented key order', () => {
+  it('parse → write is stable, header first in the documented key order', () => {
     const text = `${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\n{"t":0.008333333333333333,"p":[0,0.15,0],"q":[0,0,-0.0043633093,0.9999904807]}\n`;
-    const once = serialiseRecording(parseRecording(text));
-    expect(serialiseRecording(parseRecording(once))).toBe(once);
-    expect(once.split('\n')[0]).toBe(HEADER);
+    const once = writeRecording(parseRecording(text));
+    expect(writeRecording(parseRecording(once))).toBe(once);
+    expect(once.split('\n')[0]).toBe(HEADER.replace(',"hz":120', ''));
+  });
+  it('refuses to write what it would refuse to read, naming the sample', () => {
+    const at = (t: number, x: number, w = 1) => ({ t, p: [x, 0.15, 0] as [number, number, number], q: [0, 0, 0, w] as [number, number, number, number] });
+    const write = (...samples: ReturnType<typeof at>[]) => () => writeRecording({ header: newHeader(), samples });
+    expect(write(at(0, 0), at(0.1, 2))).toThrow('sample 1: jump of 2.000 m in one sample (at most 0.5 m)');
+    expect(write(at(0, 0), at(0.1, 0, 1.5))).toThrow(/^sample 1: quaternion is not unit/);
+    expect(write(at(0, 0), at(Number.NaN, 0))).toThrow('sample 1: value 0 is NaN, not a finite number');
+    expect(write()).toThrow(ChahanError);
   });
   it('accepts CRLF and trailing blank lines', () => {
     const r = parseRecording(`${HEADER}\r\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\r\n\r\n\n`);
@@ -96,60 +100,64 @@ describe('recording format', () => {
     const skew = [HEADER, rest, '{"t":0.1,"p":[0,0.15,0],"q":[0,0,0,1.5]}'].join('\n');
     expect(() => parseRecording(skew)).toThrow('line 3: quaternion is not unit (norm 1.500000, tolerance 0.001)');
   });
-  it('the player still filters a spike in a recording made in code', () => {
-    const at = (t: number, x: number) => ({ t, p: [x, 0.15, 0] as [number, number, number], q: [0, 0, 0, 1] as [number, number, number, number] });
-    const r: Recording = { header: newHeader(), samples: [at(0, 0), at(0.1, 0), at(0.2, 2), at(0.3, 0), at(0.4, 0)] };
-    const player = new RecordingPlayer(r);
-    expect(player.filtered).toBe(1); // the 2 m spike
-    for (let t = 0; t <= 0.4; t += 1 / 120) expect(player.sample(t).p[0]).toBeLessThan(0.5 + 1e-9);
-  });
 });
 
-describe('RecordingPlayer', () => {
-  it('interpolates position linearly and orientation by nlerp, clamping at the ends', () => {
+describe('a recording held by the model (ModelRecording)', () => {
+  it('interpolates position linearly and orientation by nlerp, clamping at the ends (Recording::pose_at)', () => {
     const q1 = quatAxisAngle([0, 0, 1], -0.4);
-    const rec: Recording = {
+    const text = writeRecording({
       header: newHeader(),
       samples: [
         { t: 1, p: [0, 0.1, 0], q: [0, 0, 0, 1] },
         { t: 2, p: [0.2, 0.1, 0], q: q1 },
       ],
-    };
-    const pl = new RecordingPlayer(rec);
-    expect(pl.duration).toBe(2);
-    expect(pl.sample(0.5).p[0]).toBe(0); // before the first sample: clamped
-    expect(pl.sample(1.5).p[0]).toBeCloseTo(0.1, 12);
-    expect(quatAngle(pl.sample(1.5).q, quatAxisAngle([0, 0, 1], -0.2))).toBeLessThan(1e-6);
-    expect(pl.sample(5).p[0]).toBeCloseTo(0.2, 12);
-    expect(pl.done(2)).toBe(true);
-    expect(pl.sample(1).p[0]).toBe(0); // rewinding works
+    });
+    const pl = mod.openRecording(text);
+    try {
+      expect(pl.duration).toBe(2);
+      expect(pl.poseAt(0.5).p[0]).toBe(0); // before the first sample: clamped
+      expect(pl.poseAt(1.5).p[0]).toBeCloseTo(0.1, 12);
+      expect(quatAngle(pl.poseAt(1.5).q, quatAxisAngle([0, 0, 1], -0.2))).toBeLessThan(1e-6);
+      expect(pl.poseAt(5).p[0]).toBeCloseTo(0.2, 12);
+      expect(pl.poseAt(1).p[0]).toBe(0); // rewinding works
+      expect(() => pl.poseAt(Number.NaN)).toThrow('pose_at time: NaN is not a finite number');
+    } finally {
+      pl.free();
+    }
+    expect(() => pl.poseAt(0)).toThrow(/after free/);
   });
-  it('plays the tool track as the pan\'s (Recording::tool_pose_at), and covers the file in replay.rs\'s steps', () => {
+  it("plays the tool track as the pan's (Recording::tool_pose_at), and covers the file in replay.rs's steps", () => {
     const text = readFileSync(new URL('../../recordings/spatula-push.jsonl', import.meta.url), 'utf8');
     const rec = parseRecording(text);
-    const pl = new RecordingPlayer(rec);
+    const pl = mod.openRecording(text);
     const [a, b] = [rec.samples[10]!, rec.samples[11]!];
-    expect(pl.sampleTool(a.t)).toEqual(a.tool);
-    const mid = pl.sampleTool((a.t + b.t) / 2)!;
+    expect(pl.toolPoseAt(a.t)).toEqual(a.tool);
+    const mid = pl.toolPoseAt((a.t + b.t) / 2)!;
     for (let i = 0; i < 3; i++) expect(mid.p[i]).toBeCloseTo((a.tool!.p[i]! + b.tool!.p[i]!) / 2, 12);
-    expect(pl.sampleTool(1e9)).toEqual(rec.samples[rec.samples.length - 1]!.tool);
-    expect(new RecordingPlayer({ header: newHeader(), samples: [{ t: 0, p: [0, 0.15, 0], q: [0, 0, 0, 1] }] }).sampleTool(0)).toBeNull();
+    expect(pl.toolPoseAt(1e9)).toEqual(rec.samples[rec.samples.length - 1]!.tool);
     // ceil(duration · hz − 1e-9): 13.9 s at 120 Hz is 1668 steps (the CLI's count).
     expect(pl.duration).toBe(13.9);
     expect(pl.stepCount(120)).toBe(1668);
     expect(pl.stepCount(60)).toBe(834);
+    expect(() => pl.stepCount(5)).toThrow(/step rate 5 Hz/);
+    pl.free();
+    const still = mod.openRecording(writeRecording({ header: newHeader(), samples: [{ t: 0, p: [0, 0.15, 0], q: [0, 0, 0, 1] }] }));
+    expect(still.toolPoseAt(0)).toBeNull();
+    still.free();
   });
 });
 
 describe('Recorder', () => {
-  it('writes a CLI-compatible recording starting at t = 0', () => {
-    const r = new Recorder({ hz: 120 });
+  it('writes a CLI-compatible recording starting at t = 0, in the scene the model runs', () => {
+    const sim = mod.createSim({ model: Model.LatticeOnly });
+    const r = new Recorder(mod, sim.sceneJson(120));
+    sim.free();
     for (let i = 0; i < 10; i++) r.push(5 + i / 120, { p: [i * 0.001, 0.15, 0], q: quatAxisAngle([0, 0, 1], -i * 0.01) });
     const parsed = parseRecording(r.text());
     expect(parsed.samples[0]!.t).toBe(0);
     expect(parsed.samples).toHaveLength(10);
     expect(parsed.samples[9]!.t).toBeCloseTo(9 / 120, 6);
-    expect(parsed.header.hz).toBe(120);
-    expect(parsed.header.source).toBe('chahan-web');
+    expect(parsed.header.scene).toMatchObject({ model: 'lattice-only', hz: 120 });
+    expect(parsed.header.description).toMatch(/^Recorded in the Chahan web app on /);
   });
 });

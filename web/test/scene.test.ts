@@ -1,50 +1,58 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { ChahanModule } from '../src/wasm/chahan';
 import { loadChahan } from './wasm-module';
-import { Container, LatticeKind } from '../src/wasm/abi';
-import { recordedScene, settingsFromScene } from '../src/recording/scene';
+import { Container, CONTAINER_NAMES, LatticeKind, Model, MODELS, Param } from '../src/wasm/abi';
+import { settingsFromScene } from '../src/recording/scene';
 import { LATTICE_PRESETS } from '../src/sim/presets';
-import { newHeader, serialiseRecording } from '../src/recording/format';
+import { newHeader } from '../src/recording/format';
 
 let mod: ChahanModule;
 beforeAll(async () => {
   mod = await loadChahan();
 });
 
-describe('the scene written into recordings', () => {
-  const base = {
-    volumeM3: 0.0012,
-    container: Container.BakingDish,
-    lattice: { key: 'ring-16', label: '', kind: LatticeKind.Ring, param: 16 },
-    model: 'thesis-strict',
-    reposeDeg: 35,
-    muStatic: 0.36,
-    muKinetic: 0.3,
-    seed: 7,
-    hz: 120,
-  };
-
+describe('the scene written into recordings (by the model: ChahanSim.sceneJson)', () => {
   it('names every field as the CLI reads it (crates/chahan/src/recorded_scene.rs)', () => {
-    expect(recordedScene(base)).toEqual({
-      volume_m3: 0.0012,
-      container: 'baking-dish',
-      lattice: 'ring:16',
-      model: 'thesis-strict',
-      parameters: { repose_angle_deg: 35, mu_static: 0.36, mu_kinetic: 0.3 },
-      seed: 7,
-      hz: 120,
-    });
-    const square = recordedScene({ ...base, lattice: { key: 'square-10000', label: '', kind: LatticeKind.Square, param: 0.0029 } });
-    expect(square.lattice).toBe('square:0.0029');
+    const sim = mod.createSim({ container: Container.BakingDish, latticeKind: LatticeKind.Ring, latticeParam: 16, model: Model.ThesisStrict, seed: 7, volumeM3: 0.0012 });
+    try {
+      sim.setParam(Param.ReposeAngleDeg, 35);
+      sim.setParam(Param.MuStatic, 0.36);
+      sim.setParam(Param.MuKinetic, 0.3);
+      const scene = JSON.parse(sim.sceneJson(120)) as Record<string, unknown>;
+      expect(scene).toEqual({
+        volume_m3: 0.0012,
+        container: 'baking-dish',
+        lattice: 'ring:16',
+        model: 'thesis-strict',
+        parameters: { repose_angle_deg: sim.getParam(Param.ReposeAngleDeg), mu_static: 0.36, mu_kinetic: 0.3 },
+        seed: 7,
+        hz: 120,
+      });
+      expect(() => sim.sceneJson(Number.NaN)).toThrow(/step rate NaN Hz/);
+    } finally {
+      sim.free();
+    }
   });
 
-  it('leaves the model out for a comparison of models', () => {
-    expect(recordedScene({ ...base, model: 'compare' }).model).toBeUndefined();
+  it('the scene of each model and container uses the names in wasm/abi.ts (one table)', () => {
+    for (const m of MODELS) {
+      for (const c of [Container.RoundPan, Container.SquareTray, Container.BakingDish]) {
+        const sim = mod.createSim({ model: m.code, container: c, latticeParam: 10 });
+        const scene = JSON.parse(sim.sceneJson(120)) as { model: string; container: string };
+        sim.free();
+        expect(scene.model).toBe(m.name);
+        expect(scene.container).toBe(CONTAINER_NAMES[c]);
+        // and it replays in the same model: the settings a scene gives pick this model's label
+        expect(settingsFromScene(scene, LATTICE_PRESETS, 120).settings.model).toBe(m.label);
+      }
+    }
   });
 
-  it('travels in the header of a recording and reads back', () => {
-    const scene = recordedScene(base);
-    const text = serialiseRecording({ header: newHeader({ scene }), samples: [{ t: 0, p: [0, 0.15, 0], q: [0, 0, 0, 1] }] });
+  it('travels in the header of a recording the model writes and reads back', () => {
+    const sim = mod.createSim({ model: Model.LatticeOnly });
+    const scene = JSON.parse(sim.sceneJson(120)) as unknown;
+    sim.free();
+    const text = mod.writeRecording({ header: newHeader({ scene }), samples: [{ t: 0, p: [0, 0.15, 0], q: [0, 0, 0, 1] }] });
     expect(JSON.parse(text.split('\n')[0]!).scene).toEqual(scene);
     expect(mod.parseRecording(text).header.scene).toEqual(scene); // as the model read it
   });

@@ -8,7 +8,7 @@ import { resolve } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Body, ChahanError, ChahanModule, Container, LatticeKind, Model, Param, type Pose, type Volumes } from '../src/wasm/chahan';
 import { quatAxisAngle } from '../src/math/pose';
-import { newHeader, serialiseRecording } from '../src/recording/format';
+import { newHeader } from '../src/recording/format';
 
 const wasmPath = resolve(__dirname, '../public/chahan.wasm');
 let mod: ChahanModule;
@@ -135,7 +135,7 @@ describe('chahan.wasm bridge', () => {
 
   it('replays a recording inside the model with the same result as stepping through the bridge', () => {
     const samples = Array.from({ length: 241 }, (_, i) => ({ t: i / 120, ...tiltPose(i / 120, 70) }));
-    const text = serialiseRecording({ header: newHeader({ hz: 120 }), samples });
+    const text = mod.writeRecording({ header: newHeader(), samples });
     const cfg = { latticeParam: 10, model: Model.Thesis, seed: 2, volumeM3: 5e-4 };
     const r = mod.replay(text, cfg, 120);
     expect(r.steps).toBeGreaterThan(200);
@@ -148,18 +148,19 @@ describe('chahan.wasm bridge', () => {
 describe('live replay = the model\'s own replay', () => {
   it('stepping a shipped recording through the bridge gives the same volumes as chahan_replay', async () => {
     const { readdirSync } = await import('node:fs');
-    const { RecordingPlayer } = await import('../src/recording/player');
     const dir = resolve(__dirname, '../../recordings');
     const files = existsSync(dir) ? readdirSync(dir).filter((f) => f.endsWith('.jsonl')) : [];
     if (files.length === 0) return; // the repository ships none yet
     const text = readFileSync(resolve(dir, files.includes('tip-out.jsonl') ? 'tip-out.jsonl' : files[0]!), 'utf8');
     const cfg = { latticeParam: 10, seed: 5, volumeM3: 8e-4 };
     const headless = mod.replay(text, cfg, 120);
-    const player = new RecordingPlayer(mod.parseRecording(text));
+    const player = mod.openRecording(text);
     const sim = mod.createSim(cfg);
-    const steps = Math.max(0, Math.ceil(player.duration * 120 - 1e-9));
+    const steps = player.stepCount(120);
     const dt = 1 / 120;
-    for (let k = 1; k <= steps; k++) sim.step(dt, player.sample(k * dt)); // k·dt, as replay.rs
+    sim.teleport(player.poseAt(0));
+    for (let k = 1; k <= steps; k++) sim.step(dt, player.poseAt(k * dt)); // k·dt, as replay.rs
+    player.free();
     expect(steps).toBe(headless.steps);
     expect(sim.volumes()).toEqual(headless.volumes); // bit for bit
     expect(headless.volumes.pan).toBeLessThan(headless.volumes.initial); // and rice did move out

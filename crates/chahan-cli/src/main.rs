@@ -218,6 +218,8 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
             "volume_tool_m3": v.tool_m3,
             "closure_rel_error": v.closure_rel_error(),
             "spill_rim_spread_m": rim.spread_m(sim.pan().container.perimeter_m()),
+            // The served pile's top over the plate's floor: what the app's plating line reports.
+            "plate_pile_height_m": sim.plate().height_m.iter().fold(0.0_f64, |a, &h| a.max(h)),
         });
         println!("{obj}");
     } else {

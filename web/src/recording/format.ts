@@ -1,8 +1,9 @@
 /**
- * The CLI's recording format (JSON Lines, crates/chahan/src/recording.rs): its types and writer.
- * Recordings are READ only by the model's own parser, through chahan.wasm
- * (`ChahanModule.parseRecording`), so the page and `chahan replay` accept and refuse the same
- * files with the same messages (issue 11). Line 1 is a header:
+ * The CLI's recording format (JSON Lines, crates/chahan/src/recording.rs) as plain data.
+ * Recordings are read, posed and written only by the model, through chahan.wasm
+ * (`ChahanModule.openRecording`, `parseRecording`, `writeRecording`), so the page and
+ * `chahan replay` accept, refuse, interpolate and write the same files (issues 11, 17). Line 1
+ * is a header:
  *   {"format":"chahan-recording","version":1,"units":{"time":"s","position":"m",
  *    "orientation":"quaternion xyzw, pan-local to world"},"frame":"world, y up, gravity -y",
  *    "description":"...","hz":120}
@@ -22,12 +23,8 @@ export const RECORDING_VERSION = 1;
  * sample. Files without a tool stay version 1.
  */
 export const RECORDING_VERSION_TOOL = 2;
-export const TOOL_KINDS = ['spatula', 'ladle'] as const;
 export const RECORDING_UNITS = { time: 's', position: 'm', orientation: 'quaternion xyzw, pan-local to world' } as const;
 export const RECORDING_FRAME = 'world, y up, gravity -y';
-/** As in the CLI: a larger step between consecutive samples is a tracking error. */
-export const MAX_JUMP_M = 0.5;
-export const QUAT_NORM_TOLERANCE = 1e-3;
 
 export interface RecordingHeader {
   format: typeof RECORDING_FORMAT;
@@ -48,35 +45,6 @@ export interface Sample extends Pose {
 export interface Recording {
   header: RecordingHeader;
   samples: Sample[];
-}
-
-export function serialiseRecording(rec: Recording): string {
-  // Documented key order first (as the CLI writes it), then any extra keys.
-  const { format: _f, version: _v, units: _u, frame: _fr, description, hz, ...extra } = rec.header;
-  void _f;
-  void _v;
-  void _u;
-  void _fr;
-  const withTool = 'tool' in extra && rec.samples.every((s) => s.tool);
-  const head: Record<string, unknown> = { format: RECORDING_FORMAT, version: withTool ? RECORDING_VERSION_TOOL : RECORDING_VERSION, units: RECORDING_UNITS, frame: RECORDING_FRAME };
-  if (description !== undefined && description !== '') head.description = description;
-  if (hz !== undefined) head.hz = hz;
-  Object.assign(head, extra);
-  const out = [JSON.stringify(head)];
-  for (const s of rec.samples) {
-    const tool = withTool && s.tool ? `,"tp":[${s.tool.p.map(num).join(',')}],"tq":[${s.tool.q.map(num).join(',')}]` : '';
-    out.push(`{"t":${num(s.t)},"p":[${s.p.map(num).join(',')}],"q":[${s.q.map(num).join(',')}]${tool}}`);
-  }
-  return out.join('\n') + '\n';
-}
-
-/**
- * Shortest decimal that parses back to the same double (what JSON.stringify writes), except
- * that −0 stays "-0" as in the CLI's output, so a round trip is bit exact.
- */
-function num(v: number): string {
-  if (!Number.isFinite(v)) throw new Error(`cannot write the non-finite number ${v} into a recording`);
-  return Object.is(v, -0) ? '-0' : JSON.stringify(v);
 }
 
 export function newHeader(extra: Record<string, unknown> = {}): RecordingHeader {

@@ -1,14 +1,19 @@
 /** Records the poses actually fed to the model, one sample per simulation step. */
-import type { Pose } from '../wasm/chahan';
-import { newHeader, serialiseRecording, type Recording, type Sample } from './format';
+import type { ChahanModule, Pose } from '../wasm/chahan';
+import { newHeader, type Recording, type Sample } from './format';
 
 export class Recorder {
   private samples: Sample[] = [];
   private t0: number | null = null;
 
+  /**
+   * `sceneJson` is the scene the model says the run is in (`ChahanSim.sceneJson`), so the file
+   * replays in it; the model writes the file (`ChahanModule.writeRecording`).
+   */
   constructor(
-    private readonly meta: Record<string, unknown> = {},
-    private readonly description = 'Recorded in the Chahan web app: the pan poses fed to the model, one per simulation step.',
+    private readonly module: ChahanModule,
+    private readonly sceneJson: string,
+    private readonly description = `Recorded in the Chahan web app on ${new Date().toISOString()}: the pan poses fed to the model, one per simulation step.`,
   ) {}
 
   push(simTime: number, pose: Pose): void {
@@ -25,14 +30,12 @@ export class Recorder {
   }
 
   recording(): Recording {
-    return {
-      header: newHeader({ description: this.description, ...this.meta, source: 'chahan-web', created: new Date().toISOString() }),
-      samples: this.samples,
-    };
+    return { header: newHeader({ description: this.description, scene: JSON.parse(this.sceneJson) as unknown }), samples: this.samples };
   }
 
+  /** The file, as the CLI writes it; throws naming the sample if the model would not read it back. */
   text(): string {
-    return serialiseRecording(this.recording());
+    return this.module.writeRecording(this.recording());
   }
 }
 

@@ -1,60 +1,23 @@
 /**
- * The scene a recording is made in, written into its header as "scene" (the fields of
- * crates/chahan/src/recorded_scene.rs), so `chahan replay` reproduces the run the app showed:
- * serving, container, lattice, model, parameters, seed and step rate.
+ * The scene a recording was made in (its header's "scene", as the model read it: the fields of
+ * crates/chahan/src/recorded_scene.rs) turned into the app's settings. The model writes the
+ * scene too (`ChahanSim.sceneJson`); this file only maps its names onto the settings panel,
+ * through the one table of models and containers in wasm/abi.ts.
  */
-import { Container, LatticeKind } from '../wasm/abi';
+import { CONTAINER_NAMES, findModel, LatticeKind } from '../wasm/abi';
 import type { LatticePreset } from '../sim/presets';
 import type { Settings } from '../ui/gui';
 
-export interface RecordedScene {
+/** The fields of a header's scene that the app follows (RecordedScene::to_json's keys). */
+interface RecordedScene {
   volume_m3: number;
   container: string;
   lattice: string;
-  model?: string;
-  parameters: { repose_angle_deg: number; mu_static: number; mu_kinetic: number };
-  seed: number;
-  hz: number;
-}
-
-const CONTAINER_NAMES: Record<number, string> = {
-  [Container.RoundPan]: 'round-pan',
-  [Container.SquareTray]: 'square-tray',
-  [Container.BakingDish]: 'baking-dish',
-};
-const MODEL_NAMES = ['thesis', 'thesis-strict', 'lattice-only'];
-
-export function recordedScene(o: {
-  volumeM3: number;
-  container: number;
-  lattice: LatticePreset;
   model: string;
-  reposeDeg: number;
-  muStatic: number;
-  muKinetic: number;
+  parameters: { repose_angle_deg?: number; mu_static?: number; mu_kinetic?: number };
   seed: number;
   hz: number;
-}): RecordedScene {
-  const lattice = o.lattice.kind === LatticeKind.Ring ? `ring:${o.lattice.param}` : `square:${o.lattice.param}`;
-  const scene: RecordedScene = {
-    volume_m3: o.volumeM3,
-    container: CONTAINER_NAMES[o.container] ?? 'round-pan',
-    lattice,
-    parameters: { repose_angle_deg: o.reposeDeg, mu_static: o.muStatic, mu_kinetic: o.muKinetic },
-    seed: o.seed,
-    hz: o.hz,
-  };
-  // A comparison of models has no single model to replay: leave it to the replayer's default.
-  if (MODEL_NAMES.includes(o.model)) scene.model = o.model;
-  return scene;
 }
-
-/** The app's settings key of each model name a scene may carry (MODEL_OPTIONS). */
-const MODEL_SETTING: Record<string, string> = {
-  thesis: 'thesis',
-  'thesis-strict': 'thesis-strict',
-  'lattice-only': 'lattice-only [14]',
-};
 
 /**
  * The settings that replay a recording in the scene it was made in, as `chahan replay` does
@@ -77,8 +40,9 @@ export function settingsFromScene(scene: unknown, presets: readonly LatticePrese
     if (preset) settings.lattice = preset.key;
     else notes.push(`lattice ${s.lattice} is not offered here: replayed on the current one`);
   }
-  if (typeof s.model === 'string' && MODEL_SETTING[s.model]) {
-    settings.model = MODEL_SETTING[s.model];
+  const model = typeof s.model === 'string' ? findModel({ name: s.model }) : undefined;
+  if (model) {
+    settings.model = model.label;
     settings.compare = false;
   }
   if (typeof s.seed === 'number') settings.seed = s.seed;

@@ -1,5 +1,5 @@
-/** Lattice and model presets offered in the GUI (thesis section 4: ring lattices n = 10..26). */
-import { LatticeKind, Model } from '../wasm/abi';
+/** Lattice presets offered in the GUI (thesis section 4: ring lattices n = 10..26); the models are wasm/abi.ts's MODELS. */
+import { LatticeKind } from '../wasm/abi';
 
 export interface LatticePreset {
   key: string;
@@ -37,9 +37,3 @@ export const DEFAULT_LATTICE = 'ring-16';
 export function latticePreset(key: string): LatticePreset {
   return LATTICE_PRESETS.find((p) => p.key === key) ?? LATTICE_PRESETS[1]!;
 }
-
-export const MODEL_OPTIONS: Record<string, Model> = {
-  thesis: Model.Thesis,
-  'thesis-strict': Model.ThesisStrict,
-  'lattice-only [14]': Model.LatticeOnly,
-};

@@ -3,6 +3,7 @@
  * Next/Done, the 7-point questions, and the CSV download. Everything the experimenter needs is
  * on this panel; the same text is mirrored on a panel inside VR (see vr-panel.ts).
  */
+import { findModel, Model } from '../wasm/abi';
 import type { Volumes } from '../wasm/chahan';
 import { download, h } from '../ui/dom';
 import { describePlating, type PlatingReport } from './plating';
@@ -28,11 +29,15 @@ export interface StudyMirror {
   question: boolean;
 }
 
+/** The study's two models, by their settings labels (wasm/abi.ts's MODELS). */
+const THESIS = findModel({ code: Model.Thesis })!.label;
+const LATTICE_ONLY = findModel({ code: Model.LatticeOnly })!.label;
+
 export const CONDITION_ORDERS: Record<string, string[]> = {
-  'thesis → lattice-only': ['thesis', 'lattice-only [14]'],
-  'lattice-only → thesis': ['lattice-only [14]', 'thesis'],
-  'thesis only': ['thesis'],
-  'lattice-only only': ['lattice-only [14]'],
+  'thesis → lattice-only': [THESIS, LATTICE_ONLY],
+  'lattice-only → thesis': [LATTICE_ONLY, THESIS],
+  'thesis only': [THESIS],
+  'lattice-only only': [LATTICE_ONLY],
 };
 
 export class StudyPanel {

@@ -1,7 +1,7 @@
 /**
  * The plating lesson (issue 10, 盛り付け): "serve the rice onto the plate". From the volumes and
- * the plate heap's lattice (BodyFrame of Body.Plate: one mesh height per lattice point, plate
- * frame) it reports the share served (plate ÷ serving), the rice lost to the counter, and the
+ * the plate heap's rice heights (BodyFrame.height of Body.Plate: the model's f64 heights, one
+ * per lattice point, not the drawn mesh's, which sits lower and leaves out thin rice) it reports the share served (plate ÷ serving), the rice lost to the counter, and the
  * served pile's height and footprint. Pure functions: no DOM, no wasm, unit-tested.
  */
 import type { Volumes } from '../wasm/chahan';
@@ -20,7 +20,7 @@ export interface PlatingReport {
   counterM3: number;
   /** Highest rice on the plate, m above the plate's floor. */
   pileHeightM: number;
-  /** Area of the plate covered deeper than PILE_COVER_MIN_M, m² (points × spacing², a lattice estimate). */
+  /** Area of the plate covered deeper than PILE_COVER_MIN_M, m² (points × the lattice's cell area). */
   footprintM2: number;
   /** Diameter of the circle of that area, m (how wide the pile reads). */
   footprintDiameterM: number;
@@ -28,10 +28,10 @@ export interface PlatingReport {
 
 /**
  * `height` holds the plate lattice's rice heights, m (NaN/negative entries are ignored: they
- * carry no rice); `spacingM` the plate lattice's spacing, so each point stands for spacing² of
- * floor (the Voronoi cell of a square lattice).
+ * carry no rice); `cellAreaM2` the floor each point stands for (BodyShape.cellAreaM2: the
+ * plate's ring lattice has equal cells, but they are not spacing²).
  */
-export function platingReport(v: Volumes, height: ArrayLike<number>, spacingM: number): PlatingReport {
+export function platingReport(v: Volumes, height: ArrayLike<number>, cellAreaM2: number): PlatingReport {
   let top = 0;
   let covered = 0;
   for (let i = 0; i < height.length; i++) {
@@ -40,7 +40,7 @@ export function platingReport(v: Volumes, height: ArrayLike<number>, spacingM: n
     if (z > top) top = z;
     if (z > PILE_COVER_MIN_M) covered++;
   }
-  const area = spacingM > 0 ? covered * spacingM * spacingM : 0;
+  const area = cellAreaM2 > 0 ? covered * cellAreaM2 : 0;
   return {
     servedShare: v.initial > 0 ? v.plate / v.initial : 0,
     servedM3: v.plate,

@@ -3,11 +3,13 @@
  * what a change means (a new lattice or model needs a new simulation, friction does not).
  */
 import GUI from 'lil-gui';
-import { LATTICE_PRESETS, MODEL_OPTIONS } from '../sim/presets';
+import { LATTICE_PRESETS } from '../sim/presets';
+import { MODELS } from '../wasm/abi';
 import { QUALITY_LEVELS } from '../scene/quality';
 
 export interface Settings {
   lattice: string;
+  /** The model's label in MODELS (wasm/abi.ts), as the panel and the study CSV show it. */
   model: string;
   container: number;
   compare: boolean;
@@ -40,7 +42,7 @@ export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
   const latticeOptions = Object.fromEntries(LATTICE_PRESETS.map((p) => [p.label, p.key]));
   const sim = gui.addFolder('Simulation');
   sim.add(settings, 'lattice', latticeOptions).name('lattice').onFinishChange(cb.rebuild);
-  sim.add(settings, 'model', Object.keys(MODEL_OPTIONS)).name('model').onFinishChange(cb.rebuild);
+  sim.add(settings, 'model', MODELS.map((m) => m.label)).name('model').onFinishChange(cb.rebuild);
   sim.add(settings, 'container', { 'round pan (Ø 0.325 m)': 0, 'square tray': 1, 'baking dish': 2 }).name('container').onFinishChange(cb.rebuild);
   sim.add(settings, 'compare').name('side by side: thesis | lattice-only').onFinishChange(cb.rebuild);
   sim.add(settings, 'riceML', 100, 1500, 10).name('rice (mL)').onFinishChange(cb.rebuild);

@@ -21,10 +21,27 @@ export type LatticeKind = (typeof LatticeKind)[keyof typeof LatticeKind];
 export const Model = { Thesis: 0, ThesisStrict: 1, LatticeOnly: 2 } as const;
 export type Model = (typeof Model)[keyof typeof Model];
 
-export const MODEL_NAMES: Record<Model, string> = {
-  [Model.Thesis]: 'thesis',
-  [Model.ThesisStrict]: 'thesis-strict',
-  [Model.LatticeOnly]: 'lattice-only',
+/**
+ * The one table of models: the ABI code, the model's own name (`Model::name`: what a
+ * recording's scene, the CLI and `?model=` say) and the settings panel's label (also the study
+ * CSV's model column). test/abi-exports.test.ts checks the names against the model's.
+ */
+export const MODELS: readonly { code: Model; name: string; label: string }[] = [
+  { code: Model.Thesis, name: 'thesis', label: 'thesis' },
+  { code: Model.ThesisStrict, name: 'thesis-strict', label: 'thesis-strict' },
+  { code: Model.LatticeOnly, name: 'lattice-only', label: 'lattice-only [14]' },
+];
+
+/** The entry of MODELS with this code, name or label (undefined for none). */
+export function findModel(key: { code?: number; name?: string; label?: string }): (typeof MODELS)[number] | undefined {
+  return MODELS.find((m) => m.code === key.code || m.name === key.name || m.label === key.label);
+}
+
+/** Container presets' names in a recording's scene, by ABI code (checked against the model too). */
+export const CONTAINER_NAMES: Record<Container, string> = {
+  [Container.RoundPan]: 'round-pan',
+  [Container.SquareTray]: 'square-tray',
+  [Container.BakingDish]: 'baking-dish',
 };
 
 export const Param = { ReposeAngleDeg: 0, MuStatic: 1, MuKinetic: 2 } as const;
@@ -74,6 +91,11 @@ export interface ChahanExports {
   chahan_sim_lattice_len(sim: Ptr, body: number): number;
   chahan_sim_lattice_xz(sim: Ptr, body: number): Ptr;
   chahan_sim_mesh_height(sim: Ptr, body: number): Ptr;
+  chahan_sim_height(sim: Ptr, body: number): Ptr;
+  chahan_sim_cell_area_m2(sim: Ptr, body: number): number;
+  chahan_sim_write_scene(sim: Ptr, hz: number): number;
+  chahan_sim_scene_json(sim: Ptr): Ptr;
+  chahan_sim_scene_json_len(sim: Ptr): number;
   chahan_sim_triangle_count(sim: Ptr, body: number): number;
   chahan_sim_triangles(sim: Ptr, body: number): Ptr;
   chahan_sim_spacing_m(sim: Ptr, body: number): number;
@@ -125,6 +147,16 @@ export interface ChahanExports {
   chahan_recording_description_len(rec: Ptr): number;
   chahan_recording_scene_json(rec: Ptr): Ptr;
   chahan_recording_scene_json_len(rec: Ptr): number;
+  // Recordings posed, counted and written by the model (issue 17): the page has no copy.
+  chahan_recording_new(samples: Ptr, count: number, stride: number, tool: number, description: Ptr, descriptionLen: number, sceneJson: Ptr, sceneJsonLen: number): Ptr;
+  chahan_recording_jsonl(rec: Ptr): Ptr;
+  chahan_recording_jsonl_len(rec: Ptr): number;
+  chahan_recording_pose_at(rec: Ptr, t: number, out: Ptr): number;
+  chahan_recording_tool_pose_at(rec: Ptr, t: number, out: Ptr): number;
+  chahan_recording_duration_s(rec: Ptr): number;
+  chahan_recording_step_count(rec: Ptr, hz: number): bigint;
+  chahan_recording_last_error(rec: Ptr): Ptr;
+  chahan_recording_last_error_len(rec: Ptr): number;
 }
 
 /** Doubles per sample of chahan_recording_samples: t, px py pz, qx qy qz qw. */
@@ -134,8 +166,20 @@ export const CHAHAN_RECORDING_STRIDE_TOOL = 15;
 /** chahan_recording_tool_kind codes → the header's "tool" names (0 is none). */
 export const RECORDING_TOOL_NAMES: Record<number, string> = { 1: 'spatula', 2: 'ladle' };
 
+/** Exports an older module may lack (the bridge then goes without the tool). */
+export const OPTIONAL_EXPORTS = [
+  'chahan_sim_set_tool',
+  'chahan_sim_set_tool_pose',
+  'chahan_sim_tool_kind',
+  'chahan_sim_tool_volume_m3',
+  'chahan_sim_tool_pose',
+  'chahan_sim_tool_heap_len',
+  'chahan_sim_tool_heap_xz',
+  'chahan_sim_tool_heap_height',
+] as const satisfies readonly (keyof ChahanExports)[];
+
 /** Names the bridge requires; checked at load so a stale .wasm fails with a clear message. */
-export const REQUIRED_EXPORTS: readonly (keyof ChahanExports)[] = [
+export const REQUIRED_EXPORTS = [
   'memory',
   'chahan_abi_version',
   'chahan_sim_new',
@@ -185,4 +229,22 @@ export const REQUIRED_EXPORTS: readonly (keyof ChahanExports)[] = [
   'chahan_recording_description_len',
   'chahan_recording_scene_json',
   'chahan_recording_scene_json_len',
-];
+  'chahan_sim_height',
+  'chahan_sim_cell_area_m2',
+  'chahan_sim_write_scene',
+  'chahan_sim_scene_json',
+  'chahan_sim_scene_json_len',
+  'chahan_recording_new',
+  'chahan_recording_jsonl',
+  'chahan_recording_jsonl_len',
+  'chahan_recording_pose_at',
+  'chahan_recording_tool_pose_at',
+  'chahan_recording_duration_s',
+  'chahan_recording_step_count',
+  'chahan_recording_last_error',
+  'chahan_recording_last_error_len',
+] as const satisfies readonly (keyof ChahanExports)[];
+
+/** Every export ChahanExports declares is listed above (tsc fails naming the one left out). */
+type Unlisted = Exclude<keyof ChahanExports, (typeof REQUIRED_EXPORTS)[number] | (typeof OPTIONAL_EXPORTS)[number]>;
+export const EVERY_EXPORT_IS_LISTED: [Unlisted] extends [never] ? true : Unlisted = true;

@@ -19,6 +19,7 @@ import {
   Param,
   REQUIRED_EXPORTS,
   CHAHAN_OK,
+  CHAHAN_RECORDING_STRIDE,
   CHAHAN_RECORDING_STRIDE_TOOL,
   RECORDING_TOOL_NAMES,
 } from './abi';
@@ -113,6 +114,8 @@ export interface BodyFrame {
   latticeXZ: Float32Array;
   /** 1 float per point, m: the height the mesh is drawn at. */
   meshHeight: Float32Array;
+  /** 1 double per point, m: the rice heights the model computes with (what to measure). */
+  height: Float64Array;
   /** 3 indices per triangle. */
   triangles: Uint32Array;
   /** Existence-probability particles: 4 floats each (x, y, z, diameter), body-local m. */
@@ -125,6 +128,8 @@ export interface BodyFrame {
 /** Static description of one body (does not change between steps). */
 export interface BodyShape {
   spacingM: number;
+  /** Floor area each lattice point stands for, m² (equal cells; not spacing² on ring lattices). */
+  cellAreaM2: number;
   wallHeightM: number;
   /** 2 floats per vertex, body-local m, CCW seen from +y (a copy, safe to keep). */
   outlineXZ: Float32Array;
@@ -133,6 +138,7 @@ export interface BodyShape {
 class BodyViews {
   readonly xz = new ViewSlot(Float32Array);
   readonly height = new ViewSlot(Float32Array);
+  readonly riceHeight = new ViewSlot(Float64Array);
   readonly tris = new ViewSlot(Uint32Array);
   readonly ep = new ViewSlot(Float32Array);
   readonly pose = new ViewSlot(Float64Array);
@@ -269,71 +275,209 @@ export class ChahanModule {
     }
   }
 
+  /** Copies `bytes` into wasm memory for one call; `run` gets the pointer and length. */
+  private withBytes<T>(bytes: Uint8Array, run: (ptr: number, len: number) => T): T {
+    const e = this.exports;
+    const len = Math.max(bytes.length, 1);
+    const ptr = e.chahan_alloc(len) >>> 0;
+    if (ptr === 0) throw new ChahanError('chahan_alloc failed', -1);
+    try {
+      new Uint8Array(e.memory.buffer, ptr, bytes.length).set(bytes);
+      return run(ptr, bytes.length);
+    } finally {
+      e.chahan_free(ptr, len);
+    }
+  }
+
   /**
    * Reads a recording (JSON Lines) with the model's own parser, crates/chahan/src/recording.rs,
-   * so the page accepts and refuses exactly the files `chahan replay` does, with the same
-   * messages. The text goes into wasm memory once and the samples come back as one Float64Array
-   * (8 or 15 doubles a sample), copied before the handle is freed. Throws RecordingParseError.
-   *
-   * The header keeps the fields the parser validated (description, tool, scene as the model
-   * read it) and, after it accepted the file, any further keys of line 1 (hz, source, ...), so
-   * that a parse → write round trip keeps them.
+   * and keeps it in the model: a replay asks it for each step's pose (`poseAt`, as `chahan
+   * replay` does), so the page has no copy of the interpolation. Throws RecordingParseError
+   * with the parser's message. Free it with `free()`.
+   */
+  openRecording(text: string): ModelRecording {
+    const e = this.exports;
+    const rec = this.withBytes(utf8Encoder.encode(text), (ptr, len) => e.chahan_recording_parse(ptr, len) >>> 0);
+    return ModelRecording.adopt(this, rec);
+  }
+
+  /**
+   * Reads a recording as plain data (samples, description, tool, the scene as the model read
+   * it): the model's parser, copied out and freed.
    */
   parseRecording(text: string): Recording {
-    const e = this.exports;
-    const bytes = utf8Encoder.encode(text);
-    const len = Math.max(bytes.length, 1);
-    const textPtr = e.chahan_alloc(len) >>> 0;
-    if (textPtr === 0) throw new ChahanError('chahan_alloc failed', -1);
-    let rec = 0;
+    const rec = this.openRecording(text);
     try {
-      new Uint8Array(e.memory.buffer, textPtr, bytes.length).set(bytes);
-      rec = e.chahan_recording_parse(textPtr, bytes.length) >>> 0;
-      if (rec === 0) throw new ChahanError('chahan_recording_parse failed', -1);
-      const status = e.chahan_recording_status(rec);
-      if (status !== CHAHAN_OK) {
-        const msg = this.readString(e.chahan_recording_error(rec) >>> 0, e.chahan_recording_error_len(rec) >>> 0);
-        throw new RecordingParseError(msg || `chahan_recording_parse failed (${status})`, e.chahan_recording_error_line(rec) >>> 0);
-      }
-      const count = e.chahan_recording_sample_count(rec) >>> 0;
-      const stride = e.chahan_recording_sample_stride(rec) >>> 0;
-      const ptr = e.chahan_recording_samples(rec) >>> 0;
-      if (ptr === 0 || ptr % 8 !== 0) throw new ChahanError(`model returned an invalid sample pointer ${ptr}`, -2);
-      const flat = new Float64Array(e.memory.buffer, ptr, count * stride);
-      const withTool = stride === CHAHAN_RECORDING_STRIDE_TOOL;
-      const samples: Sample[] = new Array<Sample>(count);
-      for (let i = 0; i < count; i++) {
-        const o = i * stride;
-        const s: Sample = { t: flat[o]!, p: [flat[o + 1]!, flat[o + 2]!, flat[o + 3]!], q: [flat[o + 4]!, flat[o + 5]!, flat[o + 6]!, flat[o + 7]!] };
-        if (withTool) s.tool = { p: [flat[o + 8]!, flat[o + 9]!, flat[o + 10]!], q: [flat[o + 11]!, flat[o + 12]!, flat[o + 13]!, flat[o + 14]!] };
-        samples[i] = s;
-      }
-      const description = this.readString(e.chahan_recording_description(rec) >>> 0, e.chahan_recording_description_len(rec) >>> 0);
-      const sceneJson = this.readString(e.chahan_recording_scene_json(rec) >>> 0, e.chahan_recording_scene_json_len(rec) >>> 0);
-      const tool = RECORDING_TOOL_NAMES[e.chahan_recording_tool_kind(rec) >>> 0];
-      // The model accepted line 1 as a JSON object; its other keys are only carried along.
-      let line1: Record<string, unknown> = {};
-      try {
-        line1 = JSON.parse(text.replace(/^\uFEFF/, '').split('\n', 1)[0]!) as Record<string, unknown>;
-      } catch {
-        // JSON.parse and serde_json differ only on exotica (1e400); the extras are then dropped.
-      }
-      const { format: _f, units: _u, frame: _fr, version: _v, description: _d, scene: _s, tool: _t, ...extra } = line1;
-      void [_f, _u, _fr, _v, _d, _s, _t];
-      const header = newHeader(extra);
-      if (description !== '') header.description = description;
-      if (tool !== undefined) {
-        header.version = RECORDING_VERSION_TOOL;
-        header.tool = tool;
-      }
-      if (sceneJson !== '') header.scene = JSON.parse(sceneJson) as unknown;
-      return { header, samples };
+      return rec.toRecording();
     } finally {
-      if (rec !== 0) e.chahan_recording_free(rec);
-      e.chahan_free(textPtr, len);
+      rec.free();
+    }
+  }
+
+  /**
+   * The recording as the model writes it (`Recording::to_jsonl`, the CLI's bytes), refused with
+   * a ChahanError naming the sample unless `chahan replay` would read it back.
+   */
+  writeRecording(rec: Recording): string {
+    const e = this.exports;
+    const tool = TOOL_CODES[rec.header.tool as string] ?? 0;
+    const stride = tool !== 0 ? CHAHAN_RECORDING_STRIDE_TOOL : CHAHAN_RECORDING_STRIDE;
+    const flat = new Float64Array(rec.samples.length * stride);
+    rec.samples.forEach((s, i) => {
+      flat.set([s.t, ...s.p, ...s.q], i * stride);
+      if (tool !== 0) flat.set(s.tool ? [...s.tool.p, ...s.tool.q] : [Number.NaN], i * stride + 8);
+    });
+    const scene = rec.header.scene === undefined ? '' : JSON.stringify(rec.header.scene);
+    const text = utf8Encoder.encode(`${rec.header.description ?? ''}\u0000${scene}`);
+    const split = text.indexOf(0);
+    const bytes = new Uint8Array(flat.byteLength + 8 + text.length);
+    const handle = this.withBytes(bytes, (ptr) => {
+      const aligned = (ptr + 7) & ~7; // 8-aligned doubles in a byte allocation
+      new Float64Array(e.memory.buffer, aligned, flat.length).set(flat);
+      const textPtr = aligned + flat.byteLength;
+      new Uint8Array(e.memory.buffer, textPtr, text.length).set(text);
+      return e.chahan_recording_new(aligned, rec.samples.length, stride, tool, textPtr, split, textPtr + split + 1, text.length - split - 1) >>> 0;
+    });
+    const model = ModelRecording.adopt(this, handle);
+    try {
+      return model.toJsonl();
+    } finally {
+      model.free();
     }
   }
 }
+
+/** chahan_recording_tool_kind codes by the header's "tool" names. */
+const TOOL_CODES: Record<string, number> = Object.fromEntries(Object.entries(RECORDING_TOOL_NAMES).map(([code, name]) => [name, Number(code)]));
+
+/**
+ * A recording held by the model (a `ChahanRecording*`): its poses, step count and text come
+ * from crates/chahan/src/recording.rs and replay.rs, so a live replay feeds the model exactly
+ * the poses `chahan replay` does. One call per pose, never per sample.
+ */
+export class ModelRecording {
+  readonly description: string;
+  /** 0 none, 1 spatula, 2 ladle. */
+  readonly toolKind: 0 | 1 | 2;
+  /** The header's scene as the model read it (RecordedScene::to_json), or undefined. */
+  readonly scene: Record<string, unknown> | undefined;
+  /** The last sample's time, s (Recording::duration_s). */
+  readonly duration: number;
+  private handle: number;
+  /** 7 doubles of wasm memory the pose calls write into (8-aligned inside a byte allocation). */
+  private readonly scratch: number;
+  private readonly scratchRaw: number;
+
+  private constructor(
+    private readonly module: ChahanModule,
+    handle: number,
+  ) {
+    const e = module.exports;
+    this.handle = handle;
+    this.description = module.readString(e.chahan_recording_description(handle) >>> 0, e.chahan_recording_description_len(handle) >>> 0);
+    this.toolKind = (e.chahan_recording_tool_kind(handle) >>> 0) as 0 | 1 | 2;
+    const scene = module.readString(e.chahan_recording_scene_json(handle) >>> 0, e.chahan_recording_scene_json_len(handle) >>> 0);
+    this.scene = scene !== '' ? (JSON.parse(scene) as Record<string, unknown>) : undefined;
+    this.duration = e.chahan_recording_duration_s(handle);
+    this.scratchRaw = e.chahan_alloc(SCRATCH_BYTES) >>> 0;
+    this.scratch = (this.scratchRaw + 7) & ~7;
+  }
+
+  /** Takes over a handle from chahan_recording_parse/new: throws (and frees it) if refused. */
+  static adopt(module: ChahanModule, handle: number): ModelRecording {
+    const e = module.exports;
+    if (handle === 0) throw new ChahanError('the model returned no recording handle', -1);
+    const status = e.chahan_recording_status(handle);
+    if (status !== CHAHAN_OK) {
+      const msg = module.readString(e.chahan_recording_error(handle) >>> 0, e.chahan_recording_error_len(handle) >>> 0);
+      const line = e.chahan_recording_error_line(handle) >>> 0;
+      e.chahan_recording_free(handle);
+      if (line > 0) throw new RecordingParseError(msg, line);
+      throw new ChahanError(msg || `the recording was refused (${status})`, status);
+    }
+    return new ModelRecording(module, handle);
+  }
+
+  private h(): number {
+    if (this.handle === 0) throw new ChahanError('recording used after free()', -2);
+    return this.handle;
+  }
+
+  private check(status: number): void {
+    if (status === CHAHAN_OK) return;
+    const e = this.module.exports;
+    throw new ChahanError(this.module.readString(e.chahan_recording_last_error(this.handle) >>> 0, e.chahan_recording_last_error_len(this.handle) >>> 0), status);
+  }
+
+  private pose(): Pose {
+    const v = new Float64Array(this.module.exports.memory.buffer, this.scratch, 7);
+    return { p: [v[0]!, v[1]!, v[2]!], q: [v[3]!, v[4]!, v[5]!, v[6]!] };
+  }
+
+  /** The pan's pose at recording time `t`, s (Recording::pose_at); a NaN time throws. */
+  poseAt(t: number): Pose {
+    this.check(this.module.exports.chahan_recording_pose_at(this.h(), t, this.scratch));
+    return this.pose();
+  }
+
+  /** The tool's pose at `t` (Recording::tool_pose_at), or null for a recording without a tool. */
+  toolPoseAt(t: number): Pose | null {
+    if (this.toolKind === 0) return null;
+    this.check(this.module.exports.chahan_recording_tool_pose_at(this.h(), t, this.scratch));
+    return this.pose();
+  }
+
+  /** Steps of 1/hz that cover the recording (replay::step_count); a rate out of range throws. */
+  stepCount(hz: number): number {
+    const n = Number(this.module.exports.chahan_recording_step_count(this.h(), hz));
+    if (n < 0) this.check(n);
+    return n;
+  }
+
+  /** The recording as JSON Lines, as the CLI writes it (Recording::to_jsonl). */
+  toJsonl(): string {
+    const e = this.module.exports;
+    const ptr = e.chahan_recording_jsonl(this.h()) >>> 0;
+    return this.module.readString(ptr, e.chahan_recording_jsonl_len(this.h()) >>> 0);
+  }
+
+  /** The samples and header fields as plain data (copied). */
+  toRecording(): Recording {
+    const e = this.module.exports;
+    const h = this.h();
+    const count = e.chahan_recording_sample_count(h) >>> 0;
+    const stride = e.chahan_recording_sample_stride(h) >>> 0;
+    const ptr = e.chahan_recording_samples(h) >>> 0;
+    if (ptr === 0 || ptr % 8 !== 0) throw new ChahanError(`model returned an invalid sample pointer ${ptr}`, -2);
+    const flat = new Float64Array(e.memory.buffer, ptr, count * stride);
+    const withTool = stride === CHAHAN_RECORDING_STRIDE_TOOL;
+    const samples: Sample[] = new Array<Sample>(count);
+    for (let i = 0; i < count; i++) {
+      const o = i * stride;
+      const s: Sample = { t: flat[o]!, p: [flat[o + 1]!, flat[o + 2]!, flat[o + 3]!], q: [flat[o + 4]!, flat[o + 5]!, flat[o + 6]!, flat[o + 7]!] };
+      if (withTool) s.tool = { p: [flat[o + 8]!, flat[o + 9]!, flat[o + 10]!], q: [flat[o + 11]!, flat[o + 12]!, flat[o + 13]!, flat[o + 14]!] };
+      samples[i] = s;
+    }
+    const header = newHeader();
+    if (this.description !== '') header.description = this.description;
+    if (this.toolKind !== 0) {
+      header.version = RECORDING_VERSION_TOOL;
+      header.tool = RECORDING_TOOL_NAMES[this.toolKind];
+    }
+    if (this.scene !== undefined) header.scene = this.scene;
+    return { header, samples };
+  }
+
+  free(): void {
+    if (this.handle === 0) return;
+    const e = this.module.exports;
+    e.chahan_recording_free(this.handle);
+    e.chahan_free(this.scratchRaw, SCRATCH_BYTES);
+    this.handle = 0;
+  }
+}
+
+const SCRATCH_BYTES = 7 * 8 + 8;
 
 export class ChahanSim {
   private handle: number;
@@ -403,6 +547,16 @@ export class ChahanSim {
     return this.e.chahan_sim_get_param(this.h(), param);
   }
 
+  /**
+   * The scene this simulation runs in, at `hz` steps a second, as a recording header's
+   * "scene" (JSON text written by the model): a recording made here replays in it.
+   */
+  sceneJson(hz: number): string {
+    const e = this.e;
+    this.check(e.chahan_sim_write_scene(this.h(), hz), 'write_scene');
+    return this.module.readString(e.chahan_sim_scene_json(this.h()) >>> 0, e.chahan_sim_scene_json_len(this.h()) >>> 0);
+  }
+
   /** Simulated time so far, s. */
   time(): number {
     return this.e.chahan_sim_step_time_s(this.h());
@@ -469,6 +623,7 @@ export class ChahanSim {
     const ptr = e.chahan_sim_outline_xz(h, body) >>> 0;
     return {
       spacingM: e.chahan_sim_spacing_m(h, body),
+      cellAreaM2: e.chahan_sim_cell_area_m2(h, body),
       wallHeightM: e.chahan_sim_wall_height_m(h, body),
       outlineXZ: n > 0 ? new Float32Array(e.memory.buffer, ptr, 2 * n).slice() : new Float32Array(0),
     };
@@ -486,6 +641,7 @@ export class ChahanSim {
     // Read all pointers first: none of these accessors allocates, so the buffer is stable now.
     const xzPtr = e.chahan_sim_lattice_xz(h, body) >>> 0;
     const hPtr = e.chahan_sim_mesh_height(h, body) >>> 0;
+    const riceHPtr = e.chahan_sim_height(h, body) >>> 0;
     const tPtr = e.chahan_sim_triangles(h, body) >>> 0;
     const epPtr = e.chahan_sim_ep_particles(h, body) >>> 0;
     const posePtr = e.chahan_sim_body_pose(h, body) >>> 0;
@@ -493,6 +649,7 @@ export class ChahanSim {
       count,
       latticeXZ: slots.xz.get(mem, xzPtr, 2 * count),
       meshHeight: slots.height.get(mem, hPtr, count),
+      height: slots.riceHeight.get(mem, riceHPtr, count),
       triangles: slots.tris.get(mem, tPtr, 3 * triCount),
       ep: slots.ep.get(mem, epPtr, 4 * epCount),
       epCount,
