@@ -60,38 +60,28 @@ async function benchCore(input) {
   const { instance } = await WebAssembly.instantiate(bin, {});
   const abi = instance.exports;
 
-  const parseRecording = (text) => {
-    const lines = text.split('\n').filter((l) => l.trim() !== '');
-    return lines.slice(1).map((l) => {
-      const s = JSON.parse(l);
-      return { t: s.t, p: s.p, q: s.q };
-    });
-  };
-  const tilt = parseRecording(tiltText);
-  const slide = parseRecording(slideText);
-
-  // Recording::pose_at: linear in position, nlerp in orientation (as crates/chahan does).
-  const poseAt = (rec, t) => {
-    let lo = 0, hi = rec.length; // first sample with time > t
-    while (lo < hi) {
-      const mid = (lo + hi) >> 1;
-      if (rec[mid].t <= t) lo = mid + 1; else hi = mid;
+  // The model's own recording parser, Recording::pose_at and replay::step_count through
+  // chahan.h (chahan_recording_*), so the bench feeds exactly the poses `chahan bench` does.
+  const openRecording = (text) => {
+    const bytes = new TextEncoder().encode(text);
+    const ptr = abi.chahan_alloc(Math.max(bytes.length, 1));
+    new Uint8Array(abi.memory.buffer, ptr, bytes.length).set(bytes);
+    const rec = abi.chahan_recording_parse(ptr, bytes.length);
+    abi.chahan_free(ptr, Math.max(bytes.length, 1));
+    if (abi.chahan_recording_status(rec) !== 0) {
+      const msg = new TextDecoder().decode(new Uint8Array(abi.memory.buffer, abi.chahan_recording_error(rec), abi.chahan_recording_error_len(rec)));
+      throw new Error(`the model refused a bench recording: ${msg}`);
     }
-    const i = lo;
-    if (i === 0) return [...rec[0].p, ...rec[0].q];
-    if (i === rec.length) return [...rec[i - 1].p, ...rec[i - 1].q];
-    const a = rec[i - 1], b = rec[i];
-    if (t === a.t) return [...a.p, ...a.q];
-    const f = (t - a.t) / (b.t - a.t);
-    const p = [0, 1, 2].map((k) => a.p[k] + (b.p[k] - a.p[k]) * f);
-    let o = b.q;
-    const dot = a.q[0] * o[0] + a.q[1] * o[1] + a.q[2] * o[2] + a.q[3] * o[3];
-    if (dot < 0) o = o.map((x) => -x);
-    const q = [0, 1, 2, 3].map((k) => a.q[k] + (o[k] - a.q[k]) * f);
-    const n = Math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    return [...p, q[0] / n, q[1] / n, q[2] / n, q[3] / n];
+    return rec;
   };
-  const stepCount = (rec, hz) => Math.max(0, Math.ceil(rec[rec.length - 1].t * hz - 1e-9));
+  const tilt = openRecording(tiltText);
+  const slide = openRecording(slideText);
+  const poseOut = (abi.chahan_alloc(7 * 8 + 8) + 7) & ~7; // 7 doubles, 8-aligned
+  const poseAt = (rec, t) => {
+    if (abi.chahan_recording_pose_at(rec, t, poseOut) !== 0) throw new Error(`pose_at(${t}) failed`);
+    return Array.from(new Float64Array(abi.memory.buffer, poseOut, 7));
+  };
+  const stepCount = (rec, hz) => Number(abi.chahan_recording_step_count(rec, hz));
 
   // The round pan's floor area: a 64-gon whose inscribed circle has diameter 0.325 m.
   const panArea = (() => {

@@ -486,8 +486,8 @@ export class App {
     }
   }
 
-  /** The plating lesson's measure (issue 10): the plate heap's heights via the frame's views. */
-  private platingNow(): PlatingReport {
+  /** The plating lesson's measure (issue 10) from the plate heap's rice heights (also for e2e/15-plating-pile-height). */
+  platingNow(): PlatingReport {
     const sim = this.primary.sim;
     const plate = sim.body(Body.Plate);
     return platingReport(sim.volumes(), plate.height, sim.shape(Body.Plate).cellAreaM2);
