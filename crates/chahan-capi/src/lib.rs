@@ -1063,9 +1063,30 @@ recording_getter!(
     /// `Recording::duration_s`: the last sample's time, s (0 when refused).
     chahan_recording_duration_s -> f64, 0.0, |h| h.recording.as_ref().map_or(0.0, |r| r.duration_s()));
 
-/// Writes `pose` (7 doubles) to `out`.
-unsafe fn write_pose(out: *mut f64, pose: &PanPose) {
-    std::ptr::copy_nonoverlapping(pose_array(pose).as_ptr(), out, 7);
+/// A pose of the recording at `t_s` (`pose_of`: the pan's or the tool's) written to `out`
+/// (7 doubles); a NaN time, a refused recording or no such pose is a status with a reason.
+unsafe fn recording_pose(
+    rec: *const RecordingHandle,
+    t_s: f64,
+    out: *mut f64,
+    what: &str,
+    pose_of: impl Fn(&recording::Recording, f64) -> Option<PanPose>,
+) -> i32 {
+    let Some(h) = rec.as_ref() else { return E_NULL };
+    if out.is_null() {
+        return E_NULL;
+    }
+    match h.check_call(what, t_s).map(|r| pose_of(r, t_s)) {
+        Ok(Some(pose)) => {
+            std::ptr::copy_nonoverlapping(pose_array(&pose).as_ptr(), out, 7);
+            OK
+        }
+        Ok(None) => {
+            *h.call_error.borrow_mut() = "the recording has no tool".into();
+            E_INVALID_ARGUMENT
+        }
+        Err(code) => code,
+    }
 }
 
 /// `Recording::pose_at`: the pan's pose at `t_s` (7 doubles to `out`), as `chahan replay` feeds it.
@@ -1075,17 +1096,7 @@ pub unsafe extern "C" fn chahan_recording_pose_at(
     t_s: f64,
     out: *mut f64,
 ) -> i32 {
-    let Some(h) = rec.as_ref() else { return E_NULL };
-    if out.is_null() {
-        return E_NULL;
-    }
-    match h.check_call("pose_at time", t_s) {
-        Ok(r) => {
-            write_pose(out, &r.pose_at(t_s));
-            OK
-        }
-        Err(code) => code,
-    }
+    recording_pose(rec, t_s, out, "pose_at time", |r, t| Some(r.pose_at(t)))
 }
 
 /// `Recording::tool_pose_at`: the tool's pose at `t_s`; `E_INVALID_ARGUMENT` without a tool.
@@ -1095,23 +1106,7 @@ pub unsafe extern "C" fn chahan_recording_tool_pose_at(
     t_s: f64,
     out: *mut f64,
 ) -> i32 {
-    let Some(h) = rec.as_ref() else { return E_NULL };
-    if out.is_null() {
-        return E_NULL;
-    }
-    match h.check_call("tool_pose_at time", t_s) {
-        Ok(r) => match r.tool_pose_at(t_s) {
-            Some(p) => {
-                write_pose(out, &p);
-                OK
-            }
-            None => {
-                *h.call_error.borrow_mut() = "the recording has no tool".into();
-                E_INVALID_ARGUMENT
-            }
-        },
-        Err(code) => code,
-    }
+    recording_pose(rec, t_s, out, "tool_pose_at time", |r, t| r.tool_pose_at(t))
 }
 
 /// `replay::step_count`: the steps of 1/`hz` that cover the recording, or a negative status
