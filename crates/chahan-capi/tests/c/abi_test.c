@@ -238,11 +238,65 @@ static void check_recording_parse(void) {
     printf("ok recording parse: good v2 read as one buffer, a jump refused with its line\n");
 }
 
+/* Recordings written, posed and counted by the model; the scene and heights of a simulation. */
+static void check_recording_write(void) {
+    const double samples[16] = {0, 0, 0.15, 0, 0, 0, 0, 1, 0.1, 0.02, 0.15, 0, 0, 0, 0, 1};
+    const char *scene = "{\"model\":\"lattice-only\"}";
+    double pose[7], area, sum = 0.0;
+    const double *h;
+    uint32_t i, n;
+    ChahanRecording *r = chahan_recording_new(samples, 2, CHAHAN_RECORDING_STRIDE, 0,
+                                              (const uint8_t *)"two", 3,
+                                              (const uint8_t *)scene, (uint32_t)strlen(scene));
+    ChahanRecording *back;
+    ChahanSim *sim;
+    const char *text;
+    CHECK(chahan_recording_status(r) == CHAHAN_OK, "built recording refused: %.*s",
+          (int)chahan_recording_error_len(r), chahan_recording_error(r));
+    text = chahan_recording_jsonl(r);
+    CHECK(text != NULL && strstr(text, "\"scene\":{\"model\":\"lattice-only\"}") != NULL,
+          "written text: %.*s", (int)chahan_recording_jsonl_len(r), text);
+    back = chahan_recording_parse((const uint8_t *)text, chahan_recording_jsonl_len(r));
+    CHECK(chahan_recording_status(back) == CHAHAN_OK, "the written text does not parse");
+    CHECK(chahan_recording_pose_at(back, 0.05, pose) == CHAHAN_OK && fabs(pose[0] - 0.01) < 1e-15,
+          "pose at 0.05 s: x = %g", pose[0]);
+    CHECK(chahan_recording_pose_at(back, NAN, pose) == CHAHAN_E_INVALID_ARGUMENT &&
+              chahan_recording_last_error_len(back) > 0,
+          "a NaN time accepted");
+    CHECK(chahan_recording_tool_pose_at(back, 0.0, pose) == CHAHAN_E_INVALID_ARGUMENT,
+          "a tool pose without a tool");
+    CHECK(chahan_recording_step_count(back, 120.0) == 12, "steps %lld",
+          (long long)chahan_recording_step_count(back, 120.0));
+    CHECK(chahan_recording_duration_s(back) == 0.1, "duration");
+    chahan_recording_free(back);
+    chahan_recording_free(r);
+    r = chahan_recording_new(samples, 2, CHAHAN_RECORDING_STRIDE_TOOL, 0, NULL, 0, NULL, 0);
+    CHECK(chahan_recording_status(r) == CHAHAN_E_PARSE && chahan_recording_error_len(r) > 0,
+          "a wrong stride accepted");
+    chahan_recording_free(r);
+
+    sim = chahan_sim_new(CHAHAN_CONTAINER_ROUND_PAN, CHAHAN_LATTICE_RING, 10.0,
+                         CHAHAN_MODEL_LATTICE_ONLY, 3u, 0.0008);
+    CHECK(chahan_sim_write_scene(sim, 120.0) == CHAHAN_OK &&
+              strstr(chahan_sim_scene_json(sim), "\"model\":\"lattice-only\"") != NULL,
+          "scene: %.*s", (int)chahan_sim_scene_json_len(sim), chahan_sim_scene_json(sim));
+    CHECK(chahan_sim_write_scene(sim, NAN) == CHAHAN_E_INVALID_ARGUMENT, "a NaN rate accepted");
+    n = chahan_sim_lattice_len(sim, 0);
+    h = chahan_sim_height(sim, 0);
+    area = chahan_sim_cell_area_m2(sim, 0);
+    for (i = 0; i < n; i++) sum += h[i];
+    CHECK(fabs(sum * area - chahan_sim_volumes(sim)[1]) < 1e-15, "heights x cell area %g",
+          sum * area);
+    chahan_sim_free(sim);
+    printf("ok recording write: written, read back, posed and counted; scene and heights\n");
+}
+
 int main(void) {
     check_create();
     check_step();
     check_replay();
     check_recording_parse();
+    check_recording_write();
     printf("%d passed, 0 failed\n", checks);
     return 0;
 }
