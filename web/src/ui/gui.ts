@@ -3,8 +3,8 @@
  * what a change means (a new lattice or model needs a new simulation, friction does not).
  */
 import GUI from 'lil-gui';
-import { LATTICE_PRESETS } from '../sim/presets';
-import { MODELS } from '../wasm/abi';
+import { DEFAULT_LATTICE, LATTICE_PRESETS } from '../sim/presets';
+import { Container, findModel, Model, MODELS } from '../wasm/abi';
 import { QUALITY_LEVELS } from '../scene/quality';
 
 export interface Settings {
@@ -23,6 +23,25 @@ export interface Settings {
   qualityPin?: number;
   /** What adaptive quality chose (read-only in the panel). */
   qualityChosen?: string;
+}
+
+/** The settings a page starts with (the model's defaults), before the URL's. */
+export function defaultSettings(qualityPin: number): Settings {
+  return {
+    lattice: DEFAULT_LATTICE,
+    model: findModel({ code: Model.Thesis })!.label,
+    container: Container.RoundPan,
+    compare: false,
+    // NaN until read from the model (App reads its defaults after creating the first world).
+    reposeDeg: Number.NaN,
+    muStatic: Number.NaN,
+    muKinetic: Number.NaN,
+    seed: 1,
+    riceML: 800, // the model's default (SimConfig::default)
+    shadows: true,
+    qualityPin,
+    qualityChosen: '',
+  };
 }
 
 export interface GuiCallbacks {

@@ -1,0 +1,101 @@
+/**
+ * Recording and replaying in the app. Both go through the model: the recorder's file is written
+ * by Recording::to_jsonl in the scene the model says it runs (ChahanSim.sceneJson), and a replay
+ * opens the file with the model's parser and asks it for each step's pose (app/stepping.ts).
+ */
+import type GUI from 'lil-gui';
+import type { ChahanModule, ModelRecording } from '../wasm/chahan';
+import type { ToolKindCode } from '../input/tool-control';
+import type { PanDriver } from '../input/pan-driver';
+import { Recorder } from '../recording/recorder';
+import { settingsFromScene } from '../recording/scene';
+import { LATTICE_PRESETS } from '../sim/presets';
+import { SIM_DT } from '../sim/stepper';
+import { download } from '../ui/dom';
+import { toast } from '../ui/messages';
+import type { Settings } from '../ui/gui';
+import type { Stepping } from './stepping';
+import type { World } from './world';
+
+/** What recording and replaying need of the App. */
+export interface RecordingHost {
+  readonly module: ChahanModule;
+  readonly settings: Settings;
+  readonly worlds: readonly World[];
+  readonly stepping: Stepping;
+  readonly driver: PanDriver;
+  readonly gui: GUI | null;
+  rebuild(): void;
+  applyParams(): void;
+  resetRice(): void;
+}
+
+/** Starts recording, or stops and downloads the file; returns the button's new label. */
+export function toggleRecording(app: RecordingHost): string {
+  const s = app.stepping;
+  if (s.recorder) {
+    const rec = s.recorder;
+    s.recorder = null;
+    if (rec.length > 0) saveRecording(rec);
+    return '● Record';
+  }
+  s.stopReplay();
+  // The scene as the model runs it (its model, lattice, parameters...), so the file replays in it.
+  s.recorder = new Recorder(app.module, app.worlds[0]!.sim.sceneJson(1 / SIM_DT));
+  return '■ Stop & download';
+}
+
+function saveRecording(rec: Recorder): void {
+  const name = `chahan-${new Date().toISOString().replace(/[:.]/g, '-')}.jsonl`;
+  let text: string;
+  try {
+    text = rec.text();
+  } catch (e) {
+    toast(`Could not save the recording: ${(e as Error).message}`, 6000);
+    return;
+  }
+  download(name, text, 'application/x-ndjson');
+  toast(`Saved ${rec.length} samples (${rec.duration.toFixed(1)} s) as ${name}.`);
+}
+
+/** Replays a recording live: fresh rice, poses from the file at simulation time. */
+export function startReplay(app: RecordingHost, text: string, name: string): void {
+  let rec: ModelRecording;
+  try {
+    // The model's own parser (as `chahan replay`): it refuses jumps and non-unit quaternions.
+    rec = app.module.openRecording(text);
+  } catch (e) {
+    toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
+    return;
+  }
+  // As `chahan replay`: in the recording's scene (serving, container, lattice, model,
+  // parameters, seed), the serving spread evenly, the pan put at the first pose at rest and
+  // the tool taken up at its first pose, stepped at the file's poses. So the app shows the run
+  // the CLI computes, bit for bit (e2e/08-replay).
+  const { settings, notes } = settingsFromScene(rec.scene, LATTICE_PRESETS, 1 / SIM_DT);
+  Object.assign(app.settings, settings);
+  app.rebuild();
+  app.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
+  const first = rec.poseAt(0);
+  const firstTool = rec.toolPoseAt(0);
+  const tool: ToolKindCode = rec.toolKind;
+  try {
+    for (const w of app.worlds) w.sim.reset(app.settings.seed);
+    // The scene's parameters: rebuild() skips them when nothing structural changed.
+    if (!Number.isNaN(app.settings.reposeDeg)) app.applyParams();
+    for (const w of app.worlds) {
+      w.sim.teleport(first);
+      if (tool !== 0) w.sim.setTool(tool, firstTool!);
+      w.view.update();
+    }
+  } catch (e) {
+    toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
+    rec.free();
+    app.resetRice();
+    return;
+  }
+  app.stepping.replay = { recording: rec, k: 0, steps: rec.stepCount(1 / SIM_DT), name, tool };
+  app.driver.snapTo(first);
+  const also = notes.length > 0 ? ` (${notes.join('; ')})` : '';
+  toast(`Replaying ${name} (${rec.duration.toFixed(1)} s)${also}.`, 4000);
+}
