@@ -12,11 +12,10 @@
  */
 import type GUI from 'lil-gui';
 import type * as THREE from 'three';
-import { Body, type ChahanModule, type Pose, type Volumes } from './wasm/chahan';
+import { Body, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
-import { HANDLE_OFFSET } from './input/xr';
 import { makeEnvironment, makeKitchenTextures } from './scene/kitchen';
 import { ToolView } from './scene/tool-mesh';
 import { makeRiceTextures } from './scene/textures';
@@ -32,6 +31,7 @@ import { platingReport, type PlatingReport } from './study/plating';
 import type { ToolControl } from './input/tool-control';
 import { applyParams, applyQualityToWorld, createWorlds, disposeWorld, MOUND_RADIUS_M, readParams, recompileMaterials, updateViews, type World, type WorldResources } from './app/world';
 import { watchContextLoss } from './app/context-loss';
+import { debugState, xrGeometry, type DebugState } from './app/debug-hooks';
 import { Devices } from './app/devices';
 import { Stepping } from './app/stepping';
 import { startReplay, toggleRecording } from './app/recording-control';
@@ -253,23 +253,11 @@ export class App {
     this.stepping.stopReplay();
   }
 
-  /** Where the sim frame sits in the XR room and how the pan hangs off the grip (automation). */
-  xrGeometry(): { simRoot: Pose; handle: Pose } {
-    return { simRoot: SIM_ROOT_IN_ROOM, handle: HANDLE_OFFSET };
+  /** Test/automation hooks (also handy in the console): app/debug-hooks.ts. */
+  debugState(): DebugState {
+    return debugState({ primary: this.primary, driver: this.driver, control: this.control, devices: this.devices, stepping: this.stepping, presenting: this.stage.renderer.xr.isPresenting });
   }
-
-  /** Test/automation hook (also handy in the console). */
-  debugState(): { volumes: Volumes; pose: Pose; device: string; presenting: boolean; rejected: number; stepError: string | null; toolOffset: [number, number, number]; toolTilt: number } {
-    const tool = this.devices.toolControl;
-    return {
-      toolOffset: [...tool.offset],
-      toolTilt: tool.tilt,
-      volumes: this.primary.sim.volumes(),
-      pose: this.driver.current(),
-      device: this.control.lastDevice,
-      presenting: this.stage.renderer.xr.isPresenting,
-      rejected: this.devices.xr.rejected,
-      stepError: this.stepping.error,
-    };
+  xrGeometry(): ReturnType<typeof xrGeometry> {
+    return xrGeometry();
   }
 }
