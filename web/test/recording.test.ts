@@ -15,7 +15,7 @@ function awkward(n: number): Recording {
     const q = quatAxisAngle([0.3, 1, -0.2], a);
     return { t: i / 120 + 1e-13 * i, p: [Math.sin(i) * 0.1 + 1 / 3, 0.15 + 1e-17 * i, -Math.E * 1e-5] as [number, number, number], q };
   });
-  return { header: newHeader({ description: 'round trip' }), samples };
+  return { header: newHeader({ description: 'round trip: 炒飯 "toss"\n' }), samples };
 }
 
 let mod: ChahanModule;
@@ -46,7 +46,7 @@ describe('recording format', () => {
     for (let i = 0; i < rec.samples.length; i++) {
       expect(Object.is(back.samples[i]!.p[0], rec.samples[i]!.p[0])).toBe(true);
     }
-    expect(back.header.description).toBe('round trip');
+    expect(back.header.description).toBe('round trip: 炒飯 "toss"\n');
   });
   it('parse → write is stable, header first in the documented key order', () => {
     const text = `${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\n{"t":0.008333333333333333,"p":[0,0.15,0],"q":[0,0,-0.0043633093,0.9999904807]}\n`;

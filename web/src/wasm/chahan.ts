@@ -275,18 +275,25 @@ export class ChahanModule {
     }
   }
 
-  /** Copies `bytes` into wasm memory for one call; `run` gets the pointer and length. */
-  private withBytes<T>(bytes: Uint8Array, run: (ptr: number, len: number) => T): T {
+  /** `bytes` of wasm memory for one call (`run` gets the pointer), freed after it. */
+  private withAlloc<T>(bytes: number, run: (ptr: number) => T): T {
     const e = this.exports;
-    const len = Math.max(bytes.length, 1);
+    const len = Math.max(bytes, 1);
     const ptr = e.chahan_alloc(len) >>> 0;
     if (ptr === 0) throw new ChahanError('chahan_alloc failed', -1);
     try {
-      new Uint8Array(e.memory.buffer, ptr, bytes.length).set(bytes);
-      return run(ptr, bytes.length);
+      return run(ptr);
     } finally {
       e.chahan_free(ptr, len);
     }
+  }
+
+  /** Copies `bytes` into wasm memory for one call; `run` gets the pointer and length. */
+  private withBytes<T>(bytes: Uint8Array, run: (ptr: number, len: number) => T): T {
+    return this.withAlloc(bytes.length, (ptr) => {
+      new Uint8Array(this.exports.memory.buffer, ptr, bytes.length).set(bytes);
+      return run(ptr, bytes.length);
+    });
   }
 
   /**
@@ -327,16 +334,17 @@ export class ChahanModule {
       flat.set([s.t, ...s.p, ...s.q], i * stride);
       if (tool !== 0) flat.set(s.tool ? [...s.tool.p, ...s.tool.q] : [Number.NaN], i * stride + 8);
     });
-    const scene = rec.header.scene === undefined ? '' : JSON.stringify(rec.header.scene);
-    const text = utf8Encoder.encode(`${rec.header.description ?? ''}\u0000${scene}`);
-    const split = text.indexOf(0);
-    const bytes = new Uint8Array(flat.byteLength + 8 + text.length);
-    const handle = this.withBytes(bytes, (ptr) => {
-      const aligned = (ptr + 7) & ~7; // 8-aligned doubles in a byte allocation
+    const description = utf8Encoder.encode(rec.header.description ?? '');
+    const scene = utf8Encoder.encode(rec.header.scene === undefined ? '' : JSON.stringify(rec.header.scene));
+    // One allocation: the samples (8-aligned), then the description, then the scene.
+    const handle = this.withAlloc(flat.byteLength + 8 + description.length + scene.length, (ptr) => {
+      const aligned = (ptr + 7) & ~7;
       new Float64Array(e.memory.buffer, aligned, flat.length).set(flat);
-      const textPtr = aligned + flat.byteLength;
-      new Uint8Array(e.memory.buffer, textPtr, text.length).set(text);
-      return e.chahan_recording_new(aligned, rec.samples.length, stride, tool, textPtr, split, textPtr + split + 1, text.length - split - 1) >>> 0;
+      const descriptionPtr = aligned + flat.byteLength;
+      const scenePtr = descriptionPtr + description.length;
+      new Uint8Array(e.memory.buffer, descriptionPtr, description.length).set(description);
+      new Uint8Array(e.memory.buffer, scenePtr, scene.length).set(scene);
+      return e.chahan_recording_new(aligned, rec.samples.length, stride, tool, descriptionPtr, description.length, scenePtr, scene.length) >>> 0;
     });
     const model = ModelRecording.adopt(this, handle);
     try {
