@@ -86,7 +86,7 @@ pub use base::rng::uniform;
 pub use heightfield::container::{Container, ContainerError};
 pub use heightfield::heap::{Content, Fields, Heap, MAX_FIELDS};
 pub use heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
-pub use io::recorded_scene::RecordedScene;
+pub use io::recorded_scene::{RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
 /// Recordings: the JSON Lines format, its strict parser (`recording::parse`) and writer.
 pub use io::recording;
 /// The one replay loop every target shares (`replay::replay`, `replay::step_count`).

@@ -81,7 +81,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "chahan_sim_tool_heap_len": (c_uint32, [sim]),
         "chahan_sim_tool_heap_xz": (POINTER(c_float), [sim]),
         "chahan_sim_tool_heap_height": (POINTER(c_float), [sim]),
-        "chahan_sim_heights": (POINTER(c_double), [sim, c_uint32]),
+        "chahan_sim_height": (POINTER(c_double), [sim, c_uint32]),
         "chahan_recording_parse": (rec, [c_char_p, c_uint32]),
         "chahan_recording_free": (None, [rec]),
         "chahan_recording_status": (c_int32, [rec]),

@@ -360,7 +360,7 @@ class Simulation:
         """The heightfield of the pan, the plate or the counter, m (f64 view)."""
         h, b = self._h(), _body(body)
         n = lib.chahan_sim_lattice_len(h, b)
-        return _view(lib.chahan_sim_heights(h, b), n, ctypes.c_double, (n,))
+        return _view(lib.chahan_sim_height(h, b), n, ctypes.c_double, (n,))
 
     def mesh_heights(self, body="pan") -> np.ndarray:
         """Heights to draw the mesh at, m (f32 view; the existence-probability surface)."""
