@@ -78,7 +78,7 @@ pub(crate) mod toss;
 mod simulation;
 
 pub use base::math::{Quat, Vec3};
-pub use base::params::{Model, Params};
+pub use base::params::{Model, Params, Stages};
 pub use base::report::{StepError, StepStats, Volumes, MAX_POSITION_M, MAX_STEP_S};
 /// The seeded, counter-based hash the model draws its random numbers with (the same bits on
 /// every target): `uniform(seed, stream, index)` in [0, 1).

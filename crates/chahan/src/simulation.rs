@@ -50,6 +50,17 @@ struct Sleep {
     stats: StepStats,
 }
 
+/// What the toss stage did this step.
+#[derive(Clone, Copy, Debug)]
+struct TossReport {
+    /// Rice that left the floor, m³, and its volume-weighted mean take-off time, s.
+    took_off_m3: f64,
+    takeoff_time_s: f64,
+    /// Airborne rice that landed back in the pan, m³, and its mean flight time, s.
+    landed_m3: f64,
+    flight_time_s: f64,
+}
+
 /// The kitchen around the pan: where the plate and the counter are.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
@@ -344,7 +355,8 @@ impl Simulation {
         let p = self.config.params.clone();
         // Take-off and flight (issue 9): rice the floor no longer presses leaves it, flies, lands.
         // First, so that a step the wall undoes (back to the previous heights) keeps it gone.
-        let toss = (self.config.model != Model::LatticeOnly).then(|| self.toss_stage(dt_s, pose));
+        let stages = self.config.model.stages();
+        let toss = stages.toss.then(|| self.toss_stage(dt_s, pose));
         self.pan
             .previous_height_m
             .copy_from_slice(&self.pan.height_m);
@@ -352,11 +364,11 @@ impl Simulation {
             self.fields_before_step.clone_from(&self.pan.fields);
         }
         self.stats = StepStats::default();
-        if let Some([took_off, takeoff_time, landed, flight_time]) = toss {
-            self.stats.took_off_m3 = took_off;
-            self.stats.takeoff_time_s = takeoff_time;
-            self.stats.tossed_landed_m3 = landed;
-            self.stats.flight_time_s = flight_time;
+        if let Some(t) = toss {
+            self.stats.took_off_m3 = t.took_off_m3;
+            self.stats.takeoff_time_s = t.takeoff_time_s;
+            self.stats.tossed_landed_m3 = t.landed_m3;
+            self.stats.flight_time_s = t.flight_time_s;
         }
         self.step_dt_s = dt_s;
 
@@ -370,7 +382,7 @@ impl Simulation {
         self.flow_force_m_s2 =
             self.flow_force_m_s2 + (motion.origin_force_pan_m_s2 - self.flow_force_m_s2) * k;
         // Rice that took off, flew or landed this step, or a tool in hand, keeps the pan awake.
-        let undisturbed = toss.is_none_or(|[up, _, down, _]| up == 0.0 && down == 0.0)
+        let undisturbed = toss.is_none_or(|t| t.took_off_m3 == 0.0 && t.landed_m3 == 0.0)
             && self.airborne.volume_m3() == 0.0
             && self.tool.is_none();
         if undisturbed && self.sleeps_on(&motion) {
@@ -389,24 +401,23 @@ impl Simulation {
         self.stats.tilt_rad = libm::atan2(libm::hypot(force.x, force.z), -force.y);
         let mut pushed = None;
         if group.volume_m3 > 0.0 {
-            let surface = match self.config.model {
-                Model::ThesisStrict => self.printed_surface(&group, force, dt_s),
-                Model::Thesis | Model::LatticeOnly => self.slide.surface(
+            let surface = if stages.printed_surface {
+                self.printed_surface(&group, force, dt_s)
+            } else {
+                self.slide.surface(
                     &self.pan.lattice,
                     &self.pan.height_m,
                     &group,
                     force,
                     dt_s,
                     &p,
-                    // The plate-shaped surface (3.3.2) belongs to the new model, not to
-                    // reference [14]'s.
-                    if self.config.model == Model::LatticeOnly {
-                        0.0
-                    } else {
+                    if stages.plate_surface {
                         p.plate_fraction
+                    } else {
+                        0.0
                     },
                     &mut self.stats,
-                ),
+                )
             };
             if let Some((surface, added)) = surface {
                 volume_correction::add_and_correct(
@@ -424,7 +435,7 @@ impl Simulation {
             }
         }
         // Spill boundaries (3.4–3.10) before the collapse, which pours over them as over a lip.
-        let spills = self.config.model != Model::LatticeOnly;
+        let spills = stages.spill;
         let a = spill_boundary::boundary_a(
             &self.pan.container,
             self.flow_force_m_s2,
@@ -438,7 +449,7 @@ impl Simulation {
                 p.repose_angle_rad,
                 &mut self.pan.spill_boundary_m,
             );
-            if self.config.model == Model::Thesis {
+            if stages.drain_to_rim {
                 spill_boundary::drain_towards_rim(
                     &self.pan.container,
                     &self.pan.lattice,
@@ -453,7 +464,7 @@ impl Simulation {
         }
         self.tool_enter(dt_s);
         // The repose collapse is our extension: neither the printed model nor reference [14]'s.
-        if self.config.model == Model::Thesis {
+        if stages.repose_collapse {
             // The push's pile limit first: where the wall holds the group, the step is undone
             // (`stop_at_wall`), so the flow runs once, on the heights before the push.
             let pile_moved_m3 = match pushed {
@@ -689,7 +700,7 @@ impl Simulation {
             self.step_index.wrapping_mul(4) + 3,
             dt_s,
             p.flow_depth_m,
-            self.config.model == Model::Thesis,
+            self.config.model.stages().drain_to_rim,
         );
         let landed = self.free_fall.advance(
             dt_s,
@@ -707,10 +718,10 @@ impl Simulation {
         self.stats.fell_back_m3 = landed.pan_m3;
     }
 
-    /// Take-off ([`takeoff`]) at the floor one pose back, then the airborne sheet's exact flight
-    /// through this step ([`crate::toss::airborne`]); keeps the heightfield's target volume in step.
-    /// Returns [took off m³, mean take-off time s, landed back m³, mean flight time s].
-    fn toss_stage(&mut self, dt_s: f64, pose: PanPose) -> [f64; 4] {
+    /// Take-off (`toss/takeoff.rs`) at the floor one pose back, then the airborne sheet's exact
+    /// flight through this step (`toss/airborne.rs`); keeps the heightfield's target volume in
+    /// step.
+    fn toss_stage(&mut self, dt_s: f64, pose: PanPose) -> TossReport {
         let g = self.config.params.gravity_m_s2;
         let (t0, t1) = (self.time_s, self.time_s + dt_s);
         let pose0 = self.floor.latest_pose();
@@ -739,12 +750,12 @@ impl Simulation {
         } else {
             0.0
         };
-        [
-            up.volume_m3,
-            up.mean_time_s,
-            flight.landed_pan_m3,
-            flight_time,
-        ]
+        TossReport {
+            took_off_m3: up.volume_m3,
+            takeoff_time_s: up.mean_time_s,
+            landed_m3: flight.landed_pan_m3,
+            flight_time_s: flight_time,
+        }
     }
 
     /// The rice in flight after a toss (issue 9).
@@ -770,7 +781,7 @@ impl Simulation {
         let dt = self.step_dt_s;
         let seed = self.config.seed;
         let base = self.step_index.wrapping_mul(4);
-        if self.config.model == Model::LatticeOnly {
+        if !self.config.model.stages().particles {
             existence_probability::draw_mesh_only(&mut self.pan);
         } else {
             let s = DrawSettings {

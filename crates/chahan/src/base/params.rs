@@ -13,7 +13,42 @@ pub enum Model {
     LatticeOnly,
 }
 
+/// Which stages a model runs: derived once from [`Model`], so that `Simulation::step` asks
+/// what to run, not which model it is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stages {
+    /// Take-off and the airborne sheet (stage 0; issue 9).
+    pub toss: bool,
+    /// `a` from the printed 2.6–2.11 and `b` from 2.12 (else the default models' sliding).
+    pub printed_surface: bool,
+    /// The plate-shaped deformation surface of 3.3.2 (the new model's, not reference [14]'s).
+    pub plate_surface: bool,
+    /// Spill boundaries, the spill and free-fall particles (3.4–3.12); else the old model's
+    /// gathering of thin layers, which keeps all the rice in the pan.
+    pub spill: bool,
+    /// Rice above K drains to the rim at the avalanche's speed, and the rim collects it.
+    pub drain_to_rim: bool,
+    /// The push's pile limit and the repose collapse as a flow (extension).
+    pub repose_collapse: bool,
+    /// Existence-probability particles (3.1–3.3); else the mesh alone (reference [14]).
+    pub particles: bool,
+}
+
 impl Model {
+    /// The stages this model runs.
+    pub fn stages(self) -> Stages {
+        let thesis = self == Model::Thesis;
+        let lattice_only = self == Model::LatticeOnly;
+        Stages {
+            toss: !lattice_only,
+            printed_surface: self == Model::ThesisStrict,
+            plate_surface: !lattice_only,
+            spill: !lattice_only,
+            drain_to_rim: thesis,
+            repose_collapse: thesis,
+            particles: !lattice_only,
+        }
+    }
     pub fn name(self) -> &'static str {
         match self {
             Model::Thesis => "thesis",
