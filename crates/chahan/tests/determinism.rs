@@ -2,7 +2,8 @@
 //! increments scaled by the time step, so that the same manipulation gives the same result at
 //! any resolution and step rate; lib.rs: randomness is a counter-based hash of the seed).
 //!
-//! - the same seed and recording give bit-identical heights, particles and volumes;
+//! - the same seed and recording give the recorded bits (a golden digest), and a lattice
+//!   past `PARALLEL_THRESHOLD` gives the serial build's bits in parallel at 1 and 2 threads;
 //! - another seed draws other particles (3.1, 3.2) but moves the same rice;
 //! - one recording (rest 0.5 s, tilt 0 → 70° at 10°/s, hold 2 s: it spills from about 60°)
 //!   stepped at 60, 120 and 240 Hz leaves the same volume in the pan within 5 %, and on
@@ -108,32 +109,98 @@ fn trace(seed: u64, recording: &Recording, hz: f64) -> (Trace, Simulation) {
     (t, sim)
 }
 
-/// The same seed and recording (a slow tilt that spills to 70°) give bit-identical heights,
-/// particles and volumes at every step.
+impl Trace {
+    /// One digest of the whole run: every step's heights, particles and volumes, in order.
+    fn digest(&self) -> u64 {
+        let mut d = Digest::new();
+        for w in [&self.heights, &self.particles, &self.volumes] {
+            w.iter().for_each(|&x| d.word(x));
+        }
+        d.0
+    }
+}
+
+/// The slow tilt that spills to 70° (seed 7, 120 Hz, the default scene) digested over every
+/// step's heights, particles and volumes, recorded 2026-12-21 (commit 5daea63, native
+/// x86-64, without the `parallel` feature). Running the same build twice in one process
+/// proves nothing (no global state); this pins the bits across builds, features and
+/// machines, as a recording's replay promises (lib.rs: libm and a counter-based hash). A
+/// change to the model's arithmetic changes it on purpose: then record the new value, and
+/// say so in the commit.
+const SLOW_TILT_GOLDEN: u64 = 0xff63_4b4f_a70c_56aa;
+
+/// Seed + scene + recording give the recorded bits: the slow tilt's digest equals
+/// [`SLOW_TILT_GOLDEN`], in this build whatever its features (the workspace's `cargo test`
+/// turns `parallel` on through the CLI's dependency; `cargo test -p chahan` leaves it off).
 #[test]
-fn same_seed_and_recording_give_bit_identical_runs() {
+fn slow_tilt_replays_to_the_recorded_bits() {
     let rec = slow_tilt_recording(70.0);
-    let (a, sa) = trace(7, &rec, 120.0);
-    let (b, _) = trace(7, &rec, 120.0);
-    assert!(sa.volumes().landed_m3() > 0.0, "the recording should spill");
-    assert!(sa.free_fall().particles.len() + sa.pan().ep_count() > 0);
-    let first = |x: &[u64], y: &[u64]| x.iter().zip(y).position(|(p, q)| p != q);
-    assert_eq!(a.heights.len(), b.heights.len());
-    assert_eq!(
-        first(&a.heights, &b.heights),
-        None,
-        "heights differ from that step on"
-    );
-    assert_eq!(
-        first(&a.particles, &b.particles),
-        None,
-        "particles differ from that step on"
-    );
-    assert_eq!(
-        first(&a.volumes, &b.volumes),
-        None,
-        "volumes differ from that step on"
-    );
+    let (t, s) = trace(7, &rec, 120.0);
+    assert!(s.volumes().landed_m3() > 0.0, "the recording should spill");
+    assert!(s.free_fall().particles.len() + s.pan().ep_count() > 0);
+    assert_eq!(t.heights.len() as u64, s.step_count());
+    let d = t.digest();
+    assert_eq!(d, SLOW_TILT_GOLDEN, "digest {d:#018x}");
+}
+
+/// Ring lattice of 129 rings on the round pan: 1 + 3·129·130 = 50 311 points, past
+/// [`chahan::PARALLEL_THRESHOLD`], so that the volume correction runs on all cores in the
+/// `parallel` build.
+const LARGE: LatticeSpec = LatticeSpec::Ring { rings: 129 };
+
+/// Digest of a short slide on the large lattice (tilt 0 → 30° in 0.2 s, held to 0.3 s, 36
+/// steps at 120 Hz: the rice slides, so every step adds a surface and corrects the volume).
+fn large_lattice_digest() -> u64 {
+    let mut sim = Simulation::new(SimConfig {
+        lattice: LARGE,
+        seed: 3,
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(sim.pan().lattice.len() >= chahan::PARALLEL_THRESHOLD);
+    let rec = Recording::from_fn("quick tilt", 120.0, 0.3, |t| {
+        tilt_pose(eased_keys(t, &[(0.0, 0.0), (0.2, 30.0)]))
+    });
+    let mut d = Digest::new();
+    let mut slid = 0;
+    replay(&mut sim, &rec, 120.0, |s, _| {
+        slid += (s.stats().slide_speed_m_s > 0.0) as usize;
+        d.f64s(&s.pan().height_m);
+        d.f32s(&s.pan().ep_particles);
+        let v = s.volumes();
+        d.f64s(&[v.pan_m3, v.air_m3, v.plate_m3, v.counter_m3]);
+    })
+    .unwrap();
+    assert!(slid > 10, "the rice should slide ({slid} steps)");
+    d.0
+}
+
+/// The large lattice's run recorded 2026-12-21 (commit 5daea63) without the `parallel`
+/// feature, i.e. by the serial volume correction (see [`SLOW_TILT_GOLDEN`] on re-recording).
+const LARGE_LATTICE_GOLDEN: u64 = 0x754a_2833_1963_f492;
+
+/// `parallel`'s promise (Cargo.toml: results equal the single-threaded ones bit for bit) at
+/// 5·10⁴ points: the serial build reproduces the recorded digest, and the `parallel` build
+/// reproduces the same digest in a pool of 1 thread and of 2 threads.
+#[test]
+fn large_lattice_gives_the_serial_bits_in_parallel_at_one_and_two_threads() {
+    #[cfg(not(feature = "parallel"))]
+    {
+        let d = large_lattice_digest();
+        assert_eq!(d, LARGE_LATTICE_GOLDEN, "serial: {d:#018x}");
+    }
+    #[cfg(feature = "parallel")]
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let d = pool.install(large_lattice_digest);
+        assert_eq!(
+            d, LARGE_LATTICE_GOLDEN,
+            "parallel, {threads} threads: {d:#018x}"
+        );
+    }
 }
 
 /// Another seed draws other existence-probability particles (3.1, 3.2), but the heightfield

@@ -317,13 +317,45 @@ fn reversed_tilt_slides_the_rice_to_the_other_wall() {
     }
 }
 
-/// The shipped `slide-wall-to-wall` motion (±25°, past atan μ_s = 19.8°) with the default
-/// 0.8 L serving: 2.12 says the group moves whenever `F ≥ F'_s`, so after resting at the +x
-/// wall it must slide back to the −x side when the tilt reverses.
+/// The shipped `recordings/slide-wall-to-wall.jsonl` (rest 1 s, +25° by 2 s, held to 5 s,
+/// through level to −25° by 7 s, held to 10 s; ±25° is past atan μ_s = 19.8° of its scene's
+/// μ_s = 0.36) replayed in its own scene, a full 0.8 L serving: 2.12 says the group moves
+/// whenever `F ≥ F'_s`, so it rests at the +x wall at the end of the first hold and has slid
+/// back to the −x side by the end of the second.
 #[test]
 fn shipped_slide_wall_to_wall_brings_a_full_serving_back() {
-    let (plus, minus) = cross(0.0008, 25.0);
-    println!("0.8 L at ±25°: centroid x {plus:.4} m after +, {minus:.4} m after −");
+    let rec =
+        chahan::recording::parse(include_str!("../../../recordings/slide-wall-to-wall.jsonl"))
+            .expect("the shipped recording parses");
+    let scene = rec.scene.clone().expect("it carries its scene");
+    let mut config = SimConfig::default();
+    scene.apply(&mut config);
+    assert_eq!(config.volume_m3, 0.0008, "a full serving");
+    assert!(libm::atan(config.params.mu_static).to_degrees() < 25.0);
+    let hz = scene.hz.expect("a step rate");
+    // The recorded tilt of the floor normal from world y, degrees, signed towards +x.
+    let tilt = |t: f64| {
+        let up = rec
+            .pose_at(t)
+            .orientation
+            .rotate(chahan::Vec3::new(0.0, 1.0, 0.0));
+        libm::atan2(up.x, up.y).to_degrees()
+    };
+    assert!((tilt(4.0) - 25.0).abs() < 0.5 && (tilt(9.0) + 25.0).abs() < 0.5);
+    let mut sim = Simulation::new(config).expect("the scene builds");
+    let (mut after_plus, mut after_minus) = (None, None);
+    chahan::replay::replay(&mut sim, &rec, hz, |s, _| {
+        let t = s.time_s();
+        if after_plus.is_none() && t >= 5.0 - 1e-9 {
+            after_plus = Some(centroid(s)[0]);
+        }
+        if after_minus.is_none() && t >= 10.0 - 1e-9 {
+            after_minus = Some(centroid(s)[0]);
+        }
+    })
+    .expect("replays");
+    let (plus, minus) = (after_plus.unwrap(), after_minus.unwrap());
+    println!("slide-wall-to-wall: centroid x {plus:.4} m at 5 s, {minus:.4} m at 10 s");
     assert!(plus > 0.02, "did not slide to +x ({plus})");
     assert!(minus < -0.02, "did not slide back to −x ({minus})");
 }

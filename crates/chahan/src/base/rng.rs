@@ -37,6 +37,9 @@ mod tests {
     fn different_streams_give_different_draws() {
         assert_ne!(uniform(1, 0, 5), uniform(1, 1, 5));
         assert_ne!(uniform(1, 0, 5), uniform(2, 0, 5));
-        assert_eq!(uniform(1, 0, 5), uniform(1, 0, 5));
     }
 }
+
+#[cfg(test)]
+#[path = "rng_tests.rs"]
+mod rng_tests;

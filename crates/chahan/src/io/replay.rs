@@ -126,22 +126,46 @@ mod tests {
         assert_eq!(RimSpread::default().spread_m(perimeter), 0.0);
     }
 
+    /// `replay` steps `⌈duration · hz⌉` times by `1/hz`, and step `k` puts the pan where the
+    /// recording is at `k/hz`: here a tilt about z at 0.5 rad/s, sampled at 60 Hz and
+    /// stepped at 120 Hz (so every other step falls between two samples), whose angle at
+    /// time t is 0.5 t.
     #[test]
-    fn replay_covers_the_recording_and_is_reproducible() {
+    fn replay_steps_through_the_recording_at_one_over_hz_with_the_recorded_pose() {
         let rec = Recording::from_fn("tilt", 60.0, 1.0, |t| {
             PanPose::new(
                 Vec3::new(0.0, 0.15, 0.0),
                 Quat::from_axis_angle(Vec3::new(0.0, 0.0, 1.0), -0.5 * t),
             )
         });
-        let run = || {
-            let mut sim = Simulation::new(SimConfig::default()).unwrap();
-            let n = replay(&mut sim, &rec, 120.0, |_, _| {}).unwrap();
-            (n, sim.pan().height_m.clone())
-        };
-        let (n, a) = run();
-        let (_, b) = run();
+        let mut sim = Simulation::new(SimConfig::default()).unwrap();
+        let mut seen = Vec::new();
+        let n = replay(&mut sim, &rec, 120.0, |s, k| {
+            let t = k as f64 / 120.0;
+            assert_eq!(s.step_count(), k);
+            assert!(
+                (s.time_s() - t).abs() < 1e-12,
+                "step {k} at {} s",
+                s.time_s()
+            );
+            let pose = s.motion().pose;
+            // The floor normal (pan-local y) tipped by 0.5 t towards +x.
+            let up = pose.orientation.rotate(Vec3::new(0.0, 1.0, 0.0));
+            let angle = libm::atan2(up.x, up.y);
+            assert!(
+                (angle - 0.5 * t).abs() < 1e-6,
+                "step {k}: {angle} rad, not {}",
+                0.5 * t
+            );
+            assert!((pose.position_m - Vec3::new(0.0, 0.15, 0.0)).length() < 1e-15);
+            seen.push(k);
+        })
+        .unwrap();
         assert_eq!(n, 120);
-        assert_eq!(a, b);
+        assert_eq!(seen, (1..=120).collect::<Vec<u64>>());
+        // A duration that is not a whole number of steps is covered by one step more.
+        let longer = Recording::from_fn("tilt", 200.0, 1.005, |_| PanPose::default());
+        assert_eq!(step_count(&longer, 120.0), 121);
+        assert_eq!(step_count(&rec, 120.0), 120);
     }
 }

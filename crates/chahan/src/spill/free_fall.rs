@@ -534,3 +534,7 @@ impl FreeFall {
         landed
     }
 }
+
+#[cfg(test)]
+#[path = "free_fall_tests.rs"]
+mod free_fall_tests;
