@@ -850,3 +850,7 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "repose_collapse_tests.rs"]
+mod repose_collapse_tests;
