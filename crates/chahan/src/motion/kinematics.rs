@@ -342,3 +342,7 @@ mod tests {
         assert!(m.force_at(Vec3::new(0.1, 0.0, 0.0)).x > 0.39);
     }
 }
+
+#[cfg(test)]
+#[path = "kinematics_tests.rs"]
+mod kinematics_tests;

@@ -125,3 +125,7 @@ mod tests {
         assert_eq!(semi_major_radius(0.06, 0.07), 0.0);
     }
 }
+
+#[cfg(test)]
+#[path = "wall_reaction_tests.rs"]
+mod wall_reaction_tests;

@@ -760,3 +760,7 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "shape_tests.rs"]
+mod shape_tests;
