@@ -98,3 +98,58 @@ fn collapse_pours_a_column_over_the_lips_around_it_down_to_the_angle_of_repose()
     let total = h.iter().sum::<f64>() * l.cell_area_m2 + poured;
     assert!((total / (0.1 * l.cell_area_m2) - 1.0).abs() < 1e-12);
 }
+
+/// The pile limit's rice sent back stops at the tool (`Ceiling`): a bank pushed up towards
+/// +x (0.3 per metre against an allowed 0.2) with a blade's underside 2 mm above the 1 cm
+/// layer over the strip −3 cm < x < 0 behind it. Every point under the blade ends no higher
+/// than the blade (what does not fit stays ahead), the volume is kept, and without the
+/// ceiling the same strip does rise above 1.2 cm (so the ceiling is what held it).
+#[test]
+fn pile_limit_sends_rice_back_no_higher_than_the_tools_underside() {
+    let l = ring10();
+    let before = vec![0.01; l.len()];
+    let bank: Vec<f64> = l.x.iter().map(|&x| 0.01 + 0.3 * x.max(0.0)).collect();
+    let pile = PileLimit {
+        direction: [1.0, 0.0],
+        slope: 0.2,
+        before_m: &before,
+    };
+    let under = |i: usize| l.x[i] > -0.03 && l.x[i] < 0.0;
+    let top = 0.012;
+    let ceiling: Vec<f64> = (0..l.len())
+        .map(|i| if under(i) { top } else { f64::INFINITY })
+        .collect();
+    let force = Vec3::new(9.81 * 0.5, -9.81 * 0.75f64.sqrt(), 0.0); // 30°
+    let highest_under = |h: &[f64]| {
+        (0..l.len())
+            .filter(|&i| under(i))
+            .map(|i| h[i])
+            .fold(0.0, f64::max)
+    };
+
+    let mut free = bank.clone();
+    limit_pile(&l, &mut free, force, pile, 1e-6, 12, None);
+    assert!(
+        highest_under(&free) > top + 1e-4,
+        "the rice sent back never reached the blade"
+    );
+
+    let mut h = bank.clone();
+    let (moved, _) = limit_pile(
+        &l,
+        &mut h,
+        force,
+        pile,
+        1e-6,
+        12,
+        Some(Ceiling { height_m: &ceiling }),
+    );
+    assert!(moved > 0.0);
+    assert!(
+        highest_under(&h) <= top + 1e-15,
+        "{} m under a blade at {top} m",
+        highest_under(&h)
+    );
+    let (v0, v1): (f64, f64) = (bank.iter().sum(), h.iter().sum());
+    assert!((v1 / v0 - 1.0).abs() < 1e-13, "volume {v0} -> {v1}");
+}
