@@ -782,3 +782,7 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "shape_tests.rs"]
+mod shape_tests;
