@@ -31,7 +31,17 @@ fn collapse_with_a_pile_limit_holds_the_pushed_bank_to_its_slope_and_keeps_the_v
         before_m: &before,
     };
     let (theta, tol) = (35f64.to_radians(), 1e-7);
-    let s = collapse(&l, &mut h, DOWN, theta, tol, 2000, Some(pile), None);
+    let s = collapse(
+        &l,
+        &mut h,
+        &mut Fields::default(),
+        DOWN,
+        theta,
+        tol,
+        2000,
+        Some(pile),
+        None,
+    );
     assert!(s.pile_moved_m3 > 0.0, "the bank was not sent back");
     let v1: f64 = h.iter().sum();
     assert!((v1 / v0 - 1.0).abs() < 1e-13, "volume {v0} -> {v1}");
@@ -74,6 +84,7 @@ fn collapse_pours_a_column_over_the_lips_around_it_down_to_the_angle_of_repose()
     collapse(
         &l,
         &mut h,
+        &mut Fields::default(),
         DOWN,
         theta,
         tol,
@@ -128,7 +139,16 @@ fn pile_limit_sends_rice_back_no_higher_than_the_tools_underside() {
     };
 
     let mut free = bank.clone();
-    limit_pile(&l, &mut free, force, pile, 1e-6, 12, None);
+    limit_pile(
+        &l,
+        &mut free,
+        &mut Fields::default(),
+        force,
+        pile,
+        1e-6,
+        12,
+        None,
+    );
     assert!(
         highest_under(&free) > top + 1e-4,
         "the rice sent back never reached the blade"
@@ -138,6 +158,7 @@ fn pile_limit_sends_rice_back_no_higher_than_the_tools_underside() {
     let (moved, _) = limit_pile(
         &l,
         &mut h,
+        &mut Fields::default(),
         force,
         pile,
         1e-6,

@@ -69,6 +69,7 @@ fn flying(position_m: Vec3, velocity_m_s: Vec3, volume_m3: f64) -> Particle {
         position_m,
         velocity_m_s,
         volume_m3,
+        content: [0.0; crate::heightfield::heap::MAX_FIELDS],
         diameter_m: 0.004,
         phase: Phase::Flight,
         previous_local_m: Vec3::new(position_m.x, position_m.y - 0.15, position_m.z),
