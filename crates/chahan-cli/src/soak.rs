@@ -174,6 +174,10 @@ pub struct SoakReport {
     pub motions: [u64; 4],
     pub worst_closure: f64,
     pub worst_closure_at: String,
+    /// The same books for a field riding on the rice (a share from 0.2 to 0.9 across the pan,
+    /// registered on every episode's serving): |total − registered| / registered.
+    pub worst_field_closure: f64,
+    pub worst_field_closure_at: String,
     /// Steps after which some heap buffer held a NaN or a negative height.
     pub bad_buffers: u64,
     pub first_bad: Option<String>,
@@ -189,7 +193,10 @@ pub struct SoakReport {
 
 impl SoakReport {
     pub fn passed(&self) -> bool {
-        self.worst_closure <= CLOSURE_LIMIT && self.bad_buffers == 0 && self.refused == 0
+        self.worst_closure <= CLOSURE_LIMIT
+            && self.worst_field_closure <= CLOSURE_LIMIT
+            && self.bad_buffers == 0
+            && self.refused == 0
     }
 }
 
@@ -251,6 +258,17 @@ fn sim_fault(sim: &Simulation) -> Option<String> {
 }
 
 /// Runs the soak.
+/// Registers a share that grows from 0.2 to 0.9 across the pan (an ingredient laid on one
+/// side) on the serving; returns its total, unit × m³.
+fn add_share_field(sim: &mut Simulation) -> Result<f64, CliError> {
+    let l = &sim.pan().lattice;
+    let r = l.x.iter().fold(1e-9f64, |m, &x| m.max(x.abs()));
+    let share: Vec<f64> = l.x.iter().map(|&x| 0.55 + 0.35 * x / r).collect();
+    sim.add_field(&share)
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    Ok(sim.field_total(0))
+}
+
 pub fn run(
     a: &ModelArgs,
     sim_hours: f64,
@@ -293,6 +311,7 @@ pub fn run(
             config.volume_m3 = d.range(SERVING_RANGE_M3.0, SERVING_RANGE_M3.1);
         }
         let mut sim = Simulation::new(config).map_err(|err| CliError::Usage(err.to_string()))?;
+        let field_registered = add_share_field(&mut sim)?;
         let mut episode_s = 0.0;
         'episode: while episode_s < episode_len_s && (r.steps < total || episode_s == 0.0) {
             let (what, rec) = motion(&mut d, hz);
@@ -347,6 +366,11 @@ pub fn run(
                     r.worst_closure = if c.is_nan() { f64::INFINITY } else { c };
                     r.worst_closure_at = here(t);
                 }
+                let fc = (sim.field_total(0) - field_registered).abs() / field_registered;
+                if fc.is_nan() || fc > r.worst_field_closure {
+                    r.worst_field_closure = if fc.is_nan() { f64::INFINITY } else { fc };
+                    r.worst_field_closure_at = here(t);
+                }
                 if let Some(f) = sim_fault(&sim) {
                     r.bad_buffers += 1;
                     r.first_bad.get_or_insert(format!("{}: {f}", here(t)));
@@ -391,6 +415,8 @@ pub fn command(a: SoakArgs) -> Result<(), CliError> {
             "tool_strokes": r.motions[3],
             "worst_closure_rel_error": r.worst_closure,
             "worst_closure_at": r.worst_closure_at,
+            "worst_field_closure_rel_error": r.worst_field_closure,
+            "worst_field_closure_at": r.worst_field_closure_at,
             "bad_buffer_steps": r.bad_buffers,
             "first_bad_buffer": r.first_bad,
             "refused_steps": r.refused,
@@ -418,6 +444,10 @@ pub fn command(a: SoakArgs) -> Result<(), CliError> {
         println!(
             "  worst closure (relative): {:.2e} (limit {CLOSURE_LIMIT:.0e}) at {}",
             r.worst_closure, r.worst_closure_at
+        );
+        println!(
+            "  worst closure of a field on the rice (relative): {:.2e} (limit {CLOSURE_LIMIT:.0e}) at {}",
+            r.worst_field_closure, r.worst_field_closure_at
         );
         println!(
             "  steps with a NaN or negative height in a heap buffer: {}{}",
@@ -448,8 +478,8 @@ pub fn command(a: SoakArgs) -> Result<(), CliError> {
         Ok(())
     } else {
         Err(CliError::Failed(format!(
-            "soak failed: worst closure {:.2e} (limit {CLOSURE_LIMIT:.0e}), {} steps with bad buffers, {} steps refused",
-            r.worst_closure, r.bad_buffers, r.refused
+            "soak failed: worst closure {:.2e}, of the field {:.2e} (limit {CLOSURE_LIMIT:.0e}), {} steps with bad buffers, {} steps refused",
+            r.worst_closure, r.worst_field_closure, r.bad_buffers, r.refused
         )))
     }
 }
