@@ -93,6 +93,15 @@ const float *chahan_sim_lattice_xz(const ChahanSim *sim, uint32_t body);      /*
 const float *chahan_sim_mesh_height(const ChahanSim *sim, uint32_t body);     /* 1 float per point, m, height to draw the mesh at */
 const double *chahan_sim_height(const ChahanSim *sim, uint32_t body);         /* 1 double per point, m: the rice heights the model computes with */
 double chahan_sim_cell_area_m2(const ChahanSim *sim, uint32_t body);          /* floor area each point stands for, m^2 (equal cells) */
+/* Fields that ride on the rice (an ingredient's share, heat): every stage carries them with the
+ * rice. add_field takes one value per pan point and returns the field's index (>= 0) or an
+ * error code; field_content is the field's content per point of a body, unit x m of height
+ * (value = content / height), NULL for an unknown body or field; field_total is the field
+ * over every body, the tool and the air, unit x m^3 (NaN for an unknown field). */
+int32_t chahan_sim_add_field(ChahanSim *sim, const double *values, uint32_t len);
+uint32_t chahan_sim_field_count(const ChahanSim *sim);
+double chahan_sim_field_total(const ChahanSim *sim, uint32_t field);
+const double *chahan_sim_field_content(const ChahanSim *sim, uint32_t body, uint32_t field);
 uint32_t chahan_sim_triangle_count(const ChahanSim *sim, uint32_t body);
 const uint32_t *chahan_sim_triangles(const ChahanSim *sim, uint32_t body);    /* 3 indices per triangle */
 double chahan_sim_spacing_m(const ChahanSim *sim, uint32_t body);             /* H_m, m */

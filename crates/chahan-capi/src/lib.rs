@@ -464,6 +464,107 @@ body_getter!(
 body_getter!(
     /// The floor area each lattice point stands for, m² (equal for every point).
     chahan_sim_cell_area_m2 -> f64, f64::NAN, heap |heap| heap.lattice.cell_area_m2);
+
+// ---- Fields that ride on the rice (the per-point store, `chahan::Fields`) ----
+
+/// Registers a conserved field on the serving: `values` holds one value per pan point (a
+/// share, a specific energy; content = value × height). Returns the field's index (≥ 0), or
+/// `E_INVALID_ARGUMENT` (a wrong length, a non-finite value, too many fields; the handle's
+/// error says which) or `E_NULL`.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_add_field(
+    sim: *mut Handle,
+    values: *const f64,
+    len: u32,
+) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    if values.is_null() {
+        h.error = "null field values".into();
+        return E_INVALID_ARGUMENT;
+    }
+    let values = std::slice::from_raw_parts(values, len as usize);
+    match h.sim.add_field(values) {
+        Ok(field) => field as i32,
+        Err(e) => {
+            h.error = e.to_string();
+            E_INVALID_ARGUMENT
+        }
+    }
+}
+sim_getter!(
+    /// Number of fields registered.
+    chahan_sim_field_count -> u32, 0, |h| h.sim.field_count() as u32);
+/// A field's total over every body, the tool and the air, unit × m³; NaN for an unknown field.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_field_total(sim: *const Handle, field: u32) -> f64 {
+    match handle(sim) {
+        Some(h) if (field as usize) < h.sim.field_count() => h.sim.field_total(field as usize),
+        _ => f64::NAN,
+    }
+}
+/// Field `field`'s content at every point of a body, unit × m of height (1 double per point;
+/// the value is content / height); null for an unknown body or field. Valid until the next
+/// call that changes the simulation.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_field_content(
+    sim: *const Handle,
+    body: u32,
+    field: u32,
+) -> *const f64 {
+    handle(sim)
+        .and_then(|h| h.heap(body))
+        .and_then(|heap| heap.fields.content_m.get(field as usize))
+        .map_or(std::ptr::null(), |c| c.as_ptr())
+}
+
+#[cfg(test)]
+mod field_abi_tests {
+    use super::*;
+
+    /// A field registered through the ABI reads back as content = value × height, its total
+    /// is what was registered, and bad input is refused by name.
+    #[test]
+    fn a_field_registered_through_the_abi_reads_back_and_bad_input_is_refused() {
+        let sim = chahan_sim_new(0, 0, 10.0, 0, 1, 0.0008);
+        unsafe {
+            let n = chahan_sim_lattice_len(sim, 0) as usize;
+            let values = vec![0.25; n];
+            assert_eq!(chahan_sim_add_field(sim, values.as_ptr(), n as u32), 0);
+            assert_eq!(chahan_sim_field_count(sim), 1);
+            let c = std::slice::from_raw_parts(chahan_sim_field_content(sim, 0, 0), n);
+            let h = std::slice::from_raw_parts(chahan_sim_height(sim, 0), n);
+            for (c, h) in c.iter().zip(h) {
+                assert_eq!(*c, 0.25 * h);
+            }
+            let total = chahan_sim_field_total(sim, 0);
+            assert!((total / (0.25 * 0.0008) - 1.0).abs() < 1e-12, "{total}");
+            assert!(chahan_sim_field_total(sim, 1).is_nan());
+            assert!(chahan_sim_field_content(sim, 0, 1).is_null());
+            assert!(chahan_sim_field_content(sim, 3, 0).is_null());
+            assert_eq!(
+                chahan_sim_add_field(sim, values.as_ptr(), n as u32 - 1),
+                E_INVALID_ARGUMENT
+            );
+            assert!(
+                (*sim).error.contains("field values given for"),
+                "{}",
+                (*sim).error
+            );
+            assert_eq!(
+                chahan_sim_add_field(sim, std::ptr::null(), 0),
+                E_INVALID_ARGUMENT
+            );
+            assert_eq!(
+                chahan_sim_add_field(std::ptr::null_mut(), values.as_ptr(), 1),
+                E_NULL
+            );
+            assert_eq!(chahan_sim_field_count(sim), 1);
+            chahan_sim_free(sim);
+        }
+    }
+}
 body_getter!(chahan_sim_mesh_height -> *const f32, std::ptr::null(), heap |heap| heap.mesh_height_m.as_ptr());
 body_getter!(chahan_sim_triangle_count -> u32, 0, body |b| (b.triangles.len() / 3) as u32);
 body_getter!(chahan_sim_triangles -> *const u32, std::ptr::null(), body |b| b.triangles.as_ptr());

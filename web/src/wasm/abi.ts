@@ -93,6 +93,10 @@ export interface ChahanExports {
   chahan_sim_mesh_height(sim: Ptr, body: number): Ptr;
   chahan_sim_height(sim: Ptr, body: number): Ptr;
   chahan_sim_cell_area_m2(sim: Ptr, body: number): number;
+  chahan_sim_add_field(sim: Ptr, values: Ptr, len: number): number;
+  chahan_sim_field_count(sim: Ptr): number;
+  chahan_sim_field_total(sim: Ptr, field: number): number;
+  chahan_sim_field_content(sim: Ptr, body: number, field: number): Ptr;
   chahan_sim_write_scene(sim: Ptr, hz: number): number;
   chahan_sim_scene_json(sim: Ptr): Ptr;
   chahan_sim_scene_json_len(sim: Ptr): number;
@@ -231,6 +235,10 @@ export const REQUIRED_EXPORTS = [
   'chahan_recording_scene_json_len',
   'chahan_sim_height',
   'chahan_sim_cell_area_m2',
+  'chahan_sim_add_field',
+  'chahan_sim_field_count',
+  'chahan_sim_field_total',
+  'chahan_sim_field_content',
   'chahan_sim_write_scene',
   'chahan_sim_scene_json',
   'chahan_sim_scene_json_len',
