@@ -129,3 +129,43 @@ def test_reset_with_the_same_seed_gives_the_same_bits():
     sim.reset()
     h2, p2 = run(sim)
     assert np.array_equal(h1, h2) and np.array_equal(p1, p2)
+
+
+def test_a_field_on_the_rice_is_carried_to_where_it_lands_conserved_and_within_its_range():
+    sim = chahan.Simulation()
+    x = sim.lattice_xz()[:, 0].astype(np.float64)
+    share = 0.55 + 0.35 * x / np.abs(x).max()  # an ingredient laid more on the +x side
+    assert sim.add_field(share) == 0 and sim.field_count == 1
+    registered = sim.field_total(0)
+    assert registered == pytest.approx(float(np.sum(share * sim.heights)) * sim.volumes.initial_m3 / float(np.sum(sim.heights)), rel=1e-12)
+    for k in range(1, 361):
+        t = k / 120
+        sim.step(1 / 120, (min(t, 1.0) * 0.20, 0.22, 0.0), tilted(min(t / 2.0, 1.0) * math.radians(120)))
+    # This fast tip throws the serving past the plate onto the counter.
+    assert sim.volumes.counter_m3 > 0.5 * sim.volumes.initial_m3
+    # Conserved over the pan, the plate, the counter and the air, to the books' rounding.
+    assert sim.field_total(0) == pytest.approx(registered, rel=1e-9)
+    landed = sim.field_values(0, "counter")[sim.body_heights("counter") > 1e-6]
+    assert landed.size > 0 and landed.min() >= share.min() - 1e-9 and landed.max() <= share.max() + 1e-9
+    # Rice from both sides of the pan landed: the values span more than one source point.
+    assert landed.max() - landed.min() > 0.1
+    view = sim.field_content(0, "counter")
+    assert not view.flags.writeable and view.dtype == np.float64
+
+
+@pytest.mark.parametrize(
+    "values, message",
+    [
+        (np.full(5, 0.5), "must have shape (331,)"),
+        (np.full(331, np.nan), "must be finite"),
+        (["egg"] * 331, "must be 331 numbers"),
+    ],
+)
+def test_a_bad_field_is_refused_by_name_and_nothing_is_registered(values, message):
+    sim = chahan.Simulation()
+    with pytest.raises(chahan.ChahanError) as error:
+        sim.add_field(values)
+    assert message in str(error.value)
+    assert sim.field_count == 0
+    with pytest.raises(chahan.ChahanError, match="unknown field 0"):
+        sim.field_total(0)

@@ -362,6 +362,59 @@ class Simulation:
         n = lib.chahan_sim_lattice_len(h, b)
         return _view(lib.chahan_sim_height(h, b), n, ctypes.c_double, (n,))
 
+    # ---- fields that ride on the rice (an ingredient's share, heat) ----
+
+    def add_field(self, values) -> int:
+        """Registers a conserved field on the serving: ``values`` holds one number per pan
+        point (``lattice_xz()``'s order; a share, a specific energy). Every stage of the model
+        then carries it with the rice it moves. Returns the field's index. ``reset`` drops the
+        fields."""
+        h = self._h()
+        n = lib.chahan_sim_lattice_len(h, 0)
+        try:
+            array = np.asarray(values, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ChahanError(f"field values must be {n} numbers") from None
+        if array.shape != (n,):
+            raise ChahanError(f"field values must have shape ({n},), got {array.shape}")
+        if not np.all(np.isfinite(array)):
+            raise ChahanError("field values must be finite")
+        array = np.ascontiguousarray(array)
+        index = lib.chahan_sim_add_field(h, array.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), n)
+        if index < 0:
+            self._check(index)
+        return index
+
+    @property
+    def field_count(self) -> int:
+        """Number of fields registered (``add_field``)."""
+        return lib.chahan_sim_field_count(self._h())
+
+    def _field_index(self, field) -> int:
+        if not isinstance(field, numbers.Integral) or not 0 <= field < self.field_count:
+            raise ChahanError(f"unknown field {field!r} ({self.field_count} registered)")
+        return int(field)
+
+    def field_total(self, field: int) -> float:
+        """A field's total over the pan, plate, counter, tool and air, unit × m³ (what was
+        registered, to the volume books' rounding)."""
+        return lib.chahan_sim_field_total(self._h(), self._field_index(field))
+
+    def field_content(self, field: int, body="pan") -> np.ndarray:
+        """A field's content at every point of a body, unit × m of rice height (f64 view of
+        the model's state; the value is content / height)."""
+        h, f, b = self._h(), self._field_index(field), _body(body)
+        n = lib.chahan_sim_lattice_len(h, b)
+        return _view(lib.chahan_sim_field_content(h, b, f), n, ctypes.c_double, (n,))
+
+    def field_values(self, field: int, body="pan") -> np.ndarray:
+        """A field's value at every point of a body (content / height; 0 where there is no
+        rice): a new array."""
+        content, height = self.field_content(field, body), self.body_heights(body)
+        out = np.zeros_like(height)
+        np.divide(content, height, out=out, where=height > 0.0)
+        return out
+
     def mesh_heights(self, body="pan") -> np.ndarray:
         """Heights to draw the mesh at, m (f32 view; the existence-probability surface)."""
         h, b = self._h(), _body(body)
