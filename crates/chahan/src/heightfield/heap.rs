@@ -108,11 +108,7 @@ impl Fields {
     /// Moves the share `share` of point `i`'s content into its spill carry (3.11).
     #[inline]
     pub fn spill_share(&mut self, i: usize, share: f64, cell_area_m2: f64) {
-        for (c, k) in self.content_m.iter_mut().zip(&mut self.carry_m3) {
-            let moved = c[i] * share;
-            c[i] -= moved;
-            k[i] += moved * cell_area_m2;
-        }
+        self.spill_share_into(i, i, share, cell_area_m2);
     }
     /// Moves the share `share` of point `from`'s content into point `to`'s spill carry (rice
     /// poured over `to`'s lip).
@@ -200,12 +196,13 @@ impl Fields {
             total_after += a;
         }
         for c in &mut self.content_m {
-            let mut pool = 0.0;
-            let mean = if total_before > 0.0 {
+            // The body's mean value, for gains when nothing was lost (before any is taken out).
+            let mean = if lost == 0.0 && gained > 0.0 && total_before > 0.0 {
                 c.iter().sum::<f64>() / total_before
             } else {
                 0.0
             };
+            let mut pool = 0.0;
             for i in 0..c.len() {
                 let (b, a) = (before_m[i], after_m[i]);
                 if a < b && b > 0.0 {
@@ -309,12 +306,6 @@ impl Heap {
         self.height_m[i] += volume_m3 / self.lattice.cell_area_m2;
         self.fields.put(i, content, self.lattice.cell_area_m2);
         self.disturbed = true;
-    }
-
-    /// Moves height `dh_m` from point `from` to point `to`, with its share of every field.
-    #[inline]
-    pub fn transfer(&mut self, from: usize, to: usize, dh_m: f64) {
-        transfer(&mut self.height_m, &mut self.fields, from, to, dh_m);
     }
 
     /// Each field's value at every point (`content / height`; 0 where there is no rice).
