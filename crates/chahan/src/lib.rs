@@ -84,7 +84,7 @@ pub use base::report::{StepError, StepStats, Volumes, MAX_POSITION_M, MAX_STEP_S
 /// every target): `uniform(seed, stream, index)` in [0, 1).
 pub use base::rng::uniform;
 pub use heightfield::container::{Container, ContainerError};
-pub use heightfield::heap::{Content, Fields, Heap, MAX_FIELDS};
+pub use heightfield::heap::{Content, Fields, Heap, LayeredContent, FLOOR_LAYER_M, MAX_FIELDS};
 pub use heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
 pub use io::recorded_scene::{RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
 /// Recordings: the JSON Lines format, its strict parser (`recording::parse`) and writer.

@@ -916,10 +916,14 @@ impl Simulation {
             .zip(&self.pan.height_m)
             .map(|(v, h)| v * h)
             .collect();
-        let field = self.pan.fields.push(content).map_err(StepError::Heights)?;
+        let field = self
+            .pan
+            .fields
+            .push(content, &self.pan.height_m)
+            .map_err(StepError::Heights)?;
         for heap in [&mut self.plate, &mut self.counter] {
             heap.fields
-                .push(vec![0.0; heap.lattice.len()])
+                .push(vec![0.0; heap.lattice.len()], &heap.height_m)
                 .map_err(StepError::Heights)?;
         }
         self.give_tool_the_fields();

@@ -88,6 +88,20 @@ impl Watch {
                         self.name
                     );
                 }
+                // The floor layer (the bottom `FLOOR_LAYER_M` of each column) is judged alike.
+                for (i, (&c, &h)) in heap.fields.floor_m[f]
+                    .iter()
+                    .zip(&heap.height_m)
+                    .enumerate()
+                {
+                    let depth = h.min(chahan::FLOOR_LAYER_M);
+                    assert!(
+                        h < JUDGED_HEIGHT_M || within(c / depth),
+                        "{}: field {f} is {} in the floor layer at {body} point {i} (height {h} m), outside [{lo}, {hi}], step {step}",
+                        self.name,
+                        c / depth
+                    );
+                }
                 for (i, (&c, &k)) in heap.fields.carry_m3[f]
                     .iter()
                     .zip(&heap.spill_carry_m3)

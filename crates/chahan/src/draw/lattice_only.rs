@@ -23,7 +23,7 @@ pub fn gather_thin_layers(lattice: &Lattice, height_m: &mut [f64], fields: &mut 
             }
         }
         if best.0 != usize::MAX {
-            fields.move_share(i, best.0, 1.0);
+            fields.move_top(i, f, best.0, best.1, f);
             height_m[best.0] += f;
             height_m[i] = 0.0;
             moved += f;

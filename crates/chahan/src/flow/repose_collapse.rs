@@ -266,7 +266,6 @@ pub fn flow(
         if carries_fields {
             start_m.clear();
             start_m.extend_from_slice(height_m);
-            fields.snapshot();
         }
         let mut any = false;
         for (k, &[i, j]) in lattice.pairs.iter().enumerate() {
@@ -279,13 +278,8 @@ pub fn flow(
             if ceiling.is_some() {
                 m *= if m > 0.0 { in_m[j] } else { in_m[i] };
             }
-            if carries_fields {
-                let (from, to) = if m > 0.0 { (i, j) } else { (j, i) };
-                // (A move limited to nothing by an empty source moves nothing.)
-                if start_m[from] > 0.0 {
-                    fields.move_snapshot_share(from, to, m.abs() / start_m[from]);
-                }
-            }
+            // The move as applied, for the fields' pass below.
+            flux_m[k] = m;
             height_m[i] -= m;
             height_m[j] += m;
             moved += m.abs();
@@ -298,6 +292,10 @@ pub fn flow(
                 *h = 0.0;
             }
         }
+        // The fields ride on the pass: each point gives its top, what arrives lands on top.
+        if carries_fields && any {
+            fields.apply_pass(&lattice.pairs, flux_m, start_m);
+        }
         // 4. The lip: what now stands above K pours over it.
         if carries_fields {
             fields.drop_where_empty(height_m);
@@ -308,7 +306,7 @@ pub fn flow(
                     let k = non_negative(o.boundary_m[i]);
                     if *h > k {
                         // Poured into the carry (the caller adds `spilled_m3` to it).
-                        fields.spill_share(i, (*h - k) / *h, area);
+                        fields.spill_top_into(i, *h, i, *h - k, area);
                         o.spilled_m3[i] += (*h - k) * area;
                         *h = k;
                     }
@@ -520,10 +518,7 @@ pub fn collapse(
                     let target = limit_root(a, c, sin2, d2, u1, sign).unwrap_or_else(fallback);
                     let pour = ((target - u1) * sign).clamp(0.0, height_m[from]);
                     // Poured over `to`'s lip: it joins `to`'s carry (as `spilled_m3[to]`).
-                    if height_m[from] > 0.0 {
-                        let share = pour / height_m[from];
-                        fields.spill_share_into(from, to, share, o.cell_area_m2);
-                    }
+                    fields.spill_top_into(from, height_m[from], to, pour, o.cell_area_m2);
                     height_m[from] -= pour;
                     o.spilled_m3[to] += pour * o.cell_area_m2;
                     moved += pour;

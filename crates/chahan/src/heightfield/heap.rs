@@ -25,25 +25,68 @@ pub fn portion(content: &Content, share: f64) -> Content {
     content.map(|c| c * share)
 }
 
+/// Depth of the floor layer, m: about one cooked grain lying flat (a cooked japonica grain is
+/// about 6 × 3 × 2.5 mm). The rice touching the floor is what a still pan leaves in place while
+/// an avalanche runs over it and what heat reaches first; everything above it is one upper
+/// layer (ARCHITECTURE.md, "Two layers", says why two).
+pub const FLOOR_LAYER_M: f64 = 0.003;
+
 /// Conserved fields that ride on the rice of one body, the one per-point store that every
 /// stage moves with the volume it moves (the heights themselves stay in `Heap::height_m`).
 ///
 /// Each field keeps its *content* at every point, in the field's unit × m of rice height
 /// (content per unit floor area), so that its total on the body is `A_cell Σ_i content` and
-/// its value at a point (a share, a specific energy) is `content / height`. A stage that moves
-/// height `δ` from point `i` to `j` moves the share `δ / f_i` of every field's content with it
-/// ([`Fields::move_share`]): the value of what moves is its source's. Totals are therefore
-/// conserved to rounding, and every value stays within the range of the values it was mixed
-/// from. With no field registered every method returns at once.
+/// its value at a point (a share, a specific energy) is `content / height`.
+///
+/// A column has two layers: the floor layer, the bottom `min(h, FLOOR_LAYER_M)` of it, and the
+/// upper layer, the rest. `floor_m` keeps the floor layer's part of the content. Rice taken
+/// from a point is taken from the top ([`Fields::take_top`]: the upper layer first) and rice
+/// put on a point is put on top ([`Fields::put_top`]: it fills the floor layer first where the
+/// column is thinner than it), so the stages that move the surface (the flow, the spill, a
+/// tool's cut) leave the floor layer where it is, and a toss lands what flew on what stayed.
+/// What moves carries its source layer's value, so totals are conserved to rounding and every
+/// value stays within the range of the values it was mixed from. With no field registered
+/// every method returns at once.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Fields {
-    /// `content_m[f][i]`: field `f` at point `i`, unit × m.
+    /// `content_m[f][i]`: field `f` in the whole column at point `i`, unit × m.
     pub content_m: Vec<Vec<f64>>,
+    /// `floor_m[f][i]`: field `f` in the floor layer at point `i` (≤ the column's), unit × m.
+    pub floor_m: Vec<Vec<f64>>,
     /// `carry_m3[f][i]`: field `f` in the rice waiting at point `i`'s spill boundary
     /// (`Heap::spill_carry_m3`), unit × m³.
     pub carry_m3: Vec<Vec<f64>>,
-    /// The content at the start of a Jacobi pass (`repose_collapse::flow`), unit × m.
-    snapshot_m: Vec<Vec<f64>>,
+    /// Scratch of a Jacobi pass ([`Fields::apply_pass`]): what leaves each point (unit × m per
+    /// field), what reaches it, and the heights that leave and arrive (m).
+    pass: PassScratch,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+struct PassScratch {
+    leaving_m: Vec<Vec<f64>>,
+    arriving_m: Vec<Vec<f64>>,
+    out_m: Vec<f64>,
+    in_m: Vec<f64>,
+}
+
+/// The floor layer's depth in a column of height `h_m`, m.
+#[inline]
+pub fn floor_depth_m(h_m: f64) -> f64 {
+    if h_m < FLOOR_LAYER_M {
+        h_m
+    } else {
+        FLOOR_LAYER_M
+    }
+}
+
+/// What a column of rice carries, split by layer (an airborne column keeps its layers), unit
+/// × m³ of each field.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LayeredContent {
+    /// The whole column.
+    pub total: Content,
+    /// Its floor layer (the rest is the upper layer).
+    pub floor: Content,
 }
 
 impl Fields {
@@ -52,73 +95,202 @@ impl Fields {
     pub fn count(&self) -> usize {
         self.content_m.len()
     }
-    /// Registers a field with `content_m` at each point (unit × m); refused past [`MAX_FIELDS`].
-    pub fn push(&mut self, content_m: Vec<f64>) -> Result<usize, String> {
+    /// Registers a field with `content_m` at each point (unit × m), the value the same through
+    /// each column; refused past [`MAX_FIELDS`]. `height_m` is the body's rice.
+    pub fn push(&mut self, content_m: Vec<f64>, height_m: &[f64]) -> Result<usize, String> {
         if self.count() >= MAX_FIELDS {
             return Err(format!("at most {MAX_FIELDS} fields can ride on the rice"));
         }
         self.carry_m3.push(vec![0.0; content_m.len()]);
+        self.floor_m.push(
+            content_m
+                .iter()
+                .zip(height_m)
+                .map(|(&c, &h)| {
+                    if h > 0.0 {
+                        c * (floor_depth_m(h) / h)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        );
         self.content_m.push(content_m);
         Ok(self.count() - 1)
     }
-    /// Moves the share `share` (of 1) of point `from`'s content to point `to`.
+    /// Takes the top `dh_m` of point `i`'s column (height `h_m` before): the upper layer first,
+    /// then the floor layer. Returns what it carried, unit × m (per unit floor area).
     #[inline]
-    pub fn move_share(&mut self, from: usize, to: usize, share: f64) {
-        for c in &mut self.content_m {
-            let moved = c[from] * share;
-            c[from] -= moved;
-            c[to] += moved;
-        }
-    }
-    /// Moves the share `share` of point `from`'s content at the last [`Fields::snapshot`] to
-    /// `to` (a Jacobi pass moves what each point held at its start).
-    #[inline]
-    pub fn move_snapshot_share(&mut self, from: usize, to: usize, share: f64) {
-        for (c, s) in self.content_m.iter_mut().zip(&self.snapshot_m) {
-            let moved = s[from] * share;
-            c[from] -= moved;
-            c[to] += moved;
-        }
-    }
-    /// Keeps the content as it is now, for [`Fields::move_snapshot_share`].
-    pub fn snapshot(&mut self) {
-        self.snapshot_m.resize(self.count(), Vec::new());
-        for (s, c) in self.snapshot_m.iter_mut().zip(&self.content_m) {
-            s.clone_from(c);
-        }
-    }
-    /// Takes the share `share` of point `i`'s content out of the heightfield, as unit × m³.
-    #[inline]
-    pub fn take_share(&mut self, i: usize, share: f64, cell_area_m2: f64) -> Content {
+    pub fn take_top(&mut self, i: usize, h_m: f64, dh_m: f64) -> Content {
         let mut out = [0.0; MAX_FIELDS];
-        for (o, c) in out.iter_mut().zip(&mut self.content_m) {
-            let moved = c[i] * share;
+        if self.count() == 0 || h_m <= 0.0 || dh_m <= 0.0 {
+            return out;
+        }
+        let floor_h = floor_depth_m(h_m);
+        let upper_h = h_m - floor_h;
+        let from_upper = if dh_m < upper_h { dh_m } else { upper_h };
+        let from_floor = dh_m - from_upper;
+        let upper_share = if upper_h > 0.0 {
+            from_upper / upper_h
+        } else {
+            0.0
+        };
+        let floor_share = if from_floor > 0.0 {
+            (from_floor / floor_h).min(1.0)
+        } else {
+            0.0
+        };
+        for ((o, c), fl) in out
+            .iter_mut()
+            .zip(&mut self.content_m)
+            .zip(&mut self.floor_m)
+        {
+            let upper = c[i] - fl[i];
+            let from_fl = fl[i] * floor_share;
+            let moved = upper * upper_share + from_fl;
+            fl[i] -= from_fl;
             c[i] -= moved;
-            *o = moved * cell_area_m2;
+            *o = moved;
         }
         out
     }
-    /// Puts `content` (unit × m³) on top of point `i`.
+    /// Puts `dh_m` of rice carrying `content_m` (unit × m) on top of point `i` (height `h_m`
+    /// before): what reaches below [`FLOOR_LAYER_M`] joins the floor layer.
     #[inline]
-    pub fn put(&mut self, i: usize, content: &Content, cell_area_m2: f64) {
-        for (c, v) in self.content_m.iter_mut().zip(content) {
-            c[i] += v / cell_area_m2;
+    pub fn put_top(&mut self, i: usize, h_m: f64, dh_m: f64, content_m: &Content) {
+        if self.count() == 0 {
+            return;
+        }
+        let room = FLOOR_LAYER_M - h_m;
+        let to_floor = if room <= 0.0 {
+            0.0
+        } else if dh_m <= room {
+            1.0
+        } else {
+            room / dh_m
+        };
+        for ((c, fl), v) in self
+            .content_m
+            .iter_mut()
+            .zip(&mut self.floor_m)
+            .zip(content_m)
+        {
+            c[i] += v;
+            fl[i] += v * to_floor;
         }
     }
-    /// Moves the share `share` of point `i`'s content into its spill carry (3.11).
+    /// Moves the top `dh_m` of point `from` (height `from_h_m`) onto point `to` (height
+    /// `to_h_m`), heights before the move.
     #[inline]
-    pub fn spill_share(&mut self, i: usize, share: f64, cell_area_m2: f64) {
-        self.spill_share_into(i, i, share, cell_area_m2);
+    pub fn move_top(&mut self, from: usize, from_h_m: f64, to: usize, to_h_m: f64, dh_m: f64) {
+        let moved = self.take_top(from, from_h_m, dh_m);
+        self.put_top(to, to_h_m, dh_m, &moved);
     }
-    /// Moves the share `share` of point `from`'s content into point `to`'s spill carry (rice
-    /// poured over `to`'s lip).
+    /// Takes the top `dh_m` of point `i` (height `h_m`) out of the heightfield, unit × m³.
     #[inline]
-    pub fn spill_share_into(&mut self, from: usize, to: usize, share: f64, cell_area_m2: f64) {
-        for (c, k) in self.content_m.iter_mut().zip(&mut self.carry_m3) {
-            let moved = c[from] * share;
-            c[from] -= moved;
-            k[to] += moved * cell_area_m2;
+    pub fn take_top_m3(&mut self, i: usize, h_m: f64, dh_m: f64, cell_area_m2: f64) -> Content {
+        self.take_top(i, h_m, dh_m).map(|c| c * cell_area_m2)
+    }
+    /// Puts `dh_m` of rice carrying `content_m3` (unit × m³) on top of point `i` (height
+    /// `h_m` before).
+    #[inline]
+    pub fn put_top_m3(&mut self, i: usize, h_m: f64, dh_m: f64, content_m3: &Content, area: f64) {
+        self.put_top(i, h_m, dh_m, &content_m3.map(|c| c / area));
+    }
+    /// Takes point `i`'s whole column out of the heightfield with its layers, unit × m³.
+    pub fn take_column(&mut self, i: usize, cell_area_m2: f64) -> LayeredContent {
+        let mut out = LayeredContent::default();
+        for (f, (c, fl)) in self.content_m.iter_mut().zip(&mut self.floor_m).enumerate() {
+            out.total[f] = c[i] * cell_area_m2;
+            out.floor[f] = fl[i] * cell_area_m2;
+            c[i] = 0.0;
+            fl[i] = 0.0;
         }
+        out
+    }
+    /// Moves the top `dh_m` of point `from` (height `from_h_m`) into point `to`'s spill carry
+    /// (3.11; `to` is `from`, or the lip the rice pours over).
+    #[inline]
+    pub fn spill_top_into(&mut self, from: usize, from_h_m: f64, to: usize, dh_m: f64, area: f64) {
+        let moved = self.take_top(from, from_h_m, dh_m);
+        for (k, v) in self.carry_m3.iter_mut().zip(&moved) {
+            k[to] += v * area;
+        }
+    }
+    /// One Jacobi pass of pairwise moves (`repose_collapse::flow`): `flux_m[k]` of height moves
+    /// along `pairs[k]` (from the first point to the second where positive), every move
+    /// computed from the heights `start_m` at the pass's start. Each point gives the top of its
+    /// column, as much as all its moves take, to its receivers in proportion; what reaches a
+    /// point lands on what it kept.
+    pub fn apply_pass(&mut self, pairs: &[[u32; 2]], flux_m: &[f64], start_m: &[f64]) {
+        if self.count() == 0 {
+            return;
+        }
+        let n = start_m.len();
+        let PassScratch {
+            mut leaving_m,
+            mut arriving_m,
+            mut out_m,
+            mut in_m,
+        } = core::mem::take(&mut self.pass);
+        out_m.clear();
+        out_m.resize(n, 0.0);
+        in_m.clear();
+        in_m.resize(n, 0.0);
+        for (&[i, j], &m) in pairs.iter().zip(flux_m) {
+            let (i, j) = (i as usize, j as usize);
+            if m > 0.0 {
+                out_m[i] += m;
+                in_m[j] += m;
+            } else if m < 0.0 {
+                out_m[j] -= m;
+                in_m[i] -= m;
+            }
+        }
+        leaving_m.resize(self.count(), Vec::new());
+        arriving_m.resize(self.count(), Vec::new());
+        for f in 0..self.count() {
+            leaving_m[f].clear();
+            leaving_m[f].resize(n, 0.0);
+            arriving_m[f].clear();
+            arriving_m[f].resize(n, 0.0);
+        }
+        for i in 0..n {
+            if out_m[i] > 0.0 {
+                let taken = self.take_top(i, start_m[i], out_m[i]);
+                for (l, t) in leaving_m.iter_mut().zip(&taken) {
+                    l[i] = *t;
+                }
+            }
+        }
+        for (&[i, j], &m) in pairs.iter().zip(flux_m) {
+            let (from, to, m) = if m > 0.0 {
+                (i as usize, j as usize, m)
+            } else if m < 0.0 {
+                (j as usize, i as usize, -m)
+            } else {
+                continue;
+            };
+            let share = m / out_m[from];
+            for (a, l) in arriving_m.iter_mut().zip(&leaving_m) {
+                a[to] += l[from] * share;
+            }
+        }
+        for i in 0..n {
+            if in_m[i] > 0.0 {
+                let mut content = [0.0; MAX_FIELDS];
+                for (c, a) in content.iter_mut().zip(&arriving_m) {
+                    *c = a[i];
+                }
+                self.put_top(i, start_m[i] - out_m[i], in_m[i], &content);
+            }
+        }
+        self.pass = PassScratch {
+            leaving_m,
+            arriving_m,
+            out_m,
+            in_m,
+        };
     }
     /// Takes the share `share` of point `i`'s spill carry, as unit × m³.
     #[inline]
@@ -152,35 +324,45 @@ impl Fields {
     pub fn empty(count: usize, n: usize) -> Fields {
         Fields {
             content_m: vec![vec![0.0; n]; count],
+            floor_m: vec![vec![0.0; n]; count],
             carry_m3: vec![vec![0.0; n]; count],
-            snapshot_m: Vec::new(),
+            pass: PassScratch::default(),
         }
     }
     /// Takes all the content out of the heightfield (not the carry), as unit × m³.
     pub fn take_all(&mut self, cell_area_m2: f64) -> Content {
         let mut out = [0.0; MAX_FIELDS];
-        for (o, c) in out.iter_mut().zip(&mut self.content_m) {
+        for ((o, c), fl) in out
+            .iter_mut()
+            .zip(&mut self.content_m)
+            .zip(&mut self.floor_m)
+        {
             *o = cell_area_m2 * c.iter().sum::<f64>();
             c.iter_mut().for_each(|x| *x = 0.0);
+            fl.iter_mut().for_each(|x| *x = 0.0);
         }
         out
     }
     /// Empties every field (the rice is gone or replaced).
     pub fn clear(&mut self) {
-        for c in self.content_m.iter_mut().chain(&mut self.carry_m3) {
+        for c in self
+            .content_m
+            .iter_mut()
+            .chain(&mut self.floor_m)
+            .chain(&mut self.carry_m3)
+        {
             c.iter_mut().for_each(|x| *x = 0.0);
         }
     }
     /// The slide's redistribution (the deformation surface added and the volume rescaled,
-    /// 2.16, 2.17): each point that lost rice gives what it lost, at its own value, to one
-    /// pool; each point that gained takes its gain at the pool's value (at the body's mean
-    /// value if nothing was lost); if nothing was gained, the pool goes back to every point
-    /// in proportion to its rice (a pure rescale keeps every value). The correction also
+    /// 2.16, 2.17): each point that lost rice gives what it lost, from its top, to one pool;
+    /// each point that gained takes its gain at the pool's value on its top (at the body's
+    /// mean value if nothing was lost); if nothing was gained, the pool goes back to every
+    /// point in proportion to its rice (a pure rescale keeps every value). The correction also
     /// restores rice that rounding and the snap below `HEIGHT_EPSILON_M` lost, so gains and
     /// losses differ by that much, and the fields follow the volume books there: what the
     /// correction restores carries the pool's value. Monotone; conservative to the volume
-    /// books' own rounding; within the group it mixes (issue 18 carries the fields with the
-    /// group's displacement instead).
+    /// books' own rounding.
     pub fn redistribute(&mut self, before_m: &[f64], after_m: &[f64]) {
         if self.count() == 0 {
             return;
@@ -195,43 +377,56 @@ impl Fields {
             total_before += b;
             total_after += a;
         }
-        for c in &mut self.content_m {
-            // The body's mean value, for gains when nothing was lost (before any is taken out).
-            let mean = if lost == 0.0 && gained > 0.0 && total_before > 0.0 {
-                c.iter().sum::<f64>() / total_before
-            } else {
-                0.0
-            };
-            let mut pool = 0.0;
-            for i in 0..c.len() {
-                let (b, a) = (before_m[i], after_m[i]);
-                if a < b && b > 0.0 {
-                    let out = c[i] * ((b - a) / b);
-                    c[i] -= out;
-                    pool += out;
+        // The body's mean value, for gains when nothing was lost (before any is taken out).
+        let mut mean = [0.0; MAX_FIELDS];
+        if lost == 0.0 && gained > 0.0 && total_before > 0.0 {
+            for (m, c) in mean.iter_mut().zip(&self.content_m) {
+                *m = c.iter().sum::<f64>() / total_before;
+            }
+        }
+        let mut pool = [0.0; MAX_FIELDS];
+        for i in 0..before_m.len() {
+            let (b, a) = (before_m[i], after_m[i]);
+            if a < b && b > 0.0 {
+                let out = self.take_top(i, b, b - a);
+                for (p, o) in pool.iter_mut().zip(&out) {
+                    *p += o;
                 }
             }
-            if gained > 0.0 {
-                let value = if lost > 0.0 { pool / lost } else { mean };
-                for i in 0..c.len() {
-                    let (b, a) = (before_m[i], after_m[i]);
-                    if a > b {
-                        c[i] += value * (a - b);
-                    }
+        }
+        if gained > 0.0 {
+            let value: Content = if lost > 0.0 {
+                pool.map(|p| p / lost)
+            } else {
+                mean
+            };
+            for i in 0..before_m.len() {
+                let (b, a) = (before_m[i], after_m[i]);
+                if a > b {
+                    let dh = a - b;
+                    self.put_top(i, b, dh, &value.map(|v| v * dh));
                 }
-            } else if total_after > 0.0 && pool != 0.0 {
-                for (x, &a) in c.iter_mut().zip(after_m) {
-                    *x += pool * (a / total_after);
+            }
+        } else if total_after > 0.0 && pool.iter().any(|&p| p != 0.0) {
+            // A pure rescale: every point keeps its layers, and takes back its share on top.
+            for (i, &a) in after_m.iter().enumerate() {
+                if a > 0.0 {
+                    let share = a / total_after;
+                    self.put_top(i, a, 0.0, &pool.map(|p| p * share));
                 }
             }
         }
     }
-    /// Points whose rice is gone keep no content (a few ulps of it, at most).
+    /// Points whose rice is gone keep no content (a few ulps of it, at most); a column no
+    /// deeper than the floor layer is all floor layer.
     pub fn drop_where_empty(&mut self, height_m: &[f64]) {
-        for c in &mut self.content_m {
-            for (x, &h) in c.iter_mut().zip(height_m) {
+        for (c, fl) in self.content_m.iter_mut().zip(&mut self.floor_m) {
+            for ((x, y), &h) in c.iter_mut().zip(fl.iter_mut()).zip(height_m) {
                 if h <= 0.0 {
                     *x = 0.0;
+                    *y = 0.0;
+                } else if h <= FLOOR_LAYER_M {
+                    *y = *x;
                 }
             }
         }
@@ -303,9 +498,54 @@ impl Heap {
     /// point nearest to (x, z).
     pub fn deposit(&mut self, x: f64, z: f64, volume_m3: f64, content: &Content) {
         let i = self.lattice.nearest(x, z);
-        self.height_m[i] += volume_m3 / self.lattice.cell_area_m2;
-        self.fields.put(i, content, self.lattice.cell_area_m2);
+        let (h, dh) = (self.height_m[i], volume_m3 / self.lattice.cell_area_m2);
+        self.fields
+            .put_top_m3(i, h, dh, content, self.lattice.cell_area_m2);
+        self.height_m[i] += dh;
         self.disturbed = true;
+    }
+
+    /// Lands a column of `volume_m3` (its floor layer `floor_m3` of it) carrying `layers`
+    /// (unit × m³) at the lattice point nearest to (x, z): its floor layer first and the rest
+    /// on it, or the other way up if it was `turned_over`.
+    pub fn deposit_column(
+        &mut self,
+        x: f64,
+        z: f64,
+        volume_m3: f64,
+        floor_m3: f64,
+        layers: &LayeredContent,
+        turned_over: bool,
+    ) {
+        let i = self.lattice.nearest(x, z);
+        let area = self.lattice.cell_area_m2;
+        let floor_m3 = floor_m3.min(volume_m3);
+        let mut upper = [0.0; MAX_FIELDS];
+        for (u, (t, f)) in upper.iter_mut().zip(layers.total.iter().zip(&layers.floor)) {
+            *u = t - f;
+        }
+        let parts = [
+            (floor_m3 / area, &layers.floor),
+            ((volume_m3 - floor_m3) / area, &upper),
+        ];
+        let order = if turned_over { [1, 0] } else { [0, 1] };
+        let mut h = self.height_m[i];
+        for k in order {
+            let (dh, content) = parts[k];
+            self.fields.put_top_m3(i, h, dh, content, area);
+            h += dh;
+        }
+        self.height_m[i] += volume_m3 / area;
+        self.disturbed = true;
+    }
+
+    /// Puts `dh_m` of rice carrying `content_m3` (unit × m³) on top of point `i`.
+    #[inline]
+    pub fn put_on_top(&mut self, i: usize, dh_m: f64, content_m3: &Content) {
+        let area = self.lattice.cell_area_m2;
+        self.fields
+            .put_top_m3(i, self.height_m[i], dh_m, content_m3, area);
+        self.height_m[i] += dh_m;
     }
 
     /// Each field's value at every point (`content / height`; 0 where there is no rice).
@@ -323,13 +563,13 @@ impl Heap {
     }
 }
 
-/// Moves height `dh_m` from point `from` to point `to` of a heightfield, with its share of
-/// every field riding on it: the one pairwise move of every stage that moves rice point to
-/// point (the flow's pairs, the pile limit, the tool's push, the old model's gathering).
+/// Moves height `dh_m` from the top of point `from` onto point `to` of a heightfield, with
+/// the fields riding on it: the one pairwise move of every stage that moves rice point to
+/// point (the pile limit, the tool's push, the old model's gathering).
 #[inline]
 pub fn transfer(height_m: &mut [f64], fields: &mut Fields, from: usize, to: usize, dh_m: f64) {
     if fields.count() > 0 && height_m[from] > 0.0 {
-        fields.move_share(from, to, dh_m / height_m[from]);
+        fields.move_top(from, height_m[from], to, height_m[to], dh_m);
     }
     height_m[from] -= dh_m;
     height_m[to] += dh_m;

@@ -354,10 +354,9 @@ impl FreeFall {
             {
                 // A crumb too small to draw never left: it settles back where it spilled.
                 let c = pan.spill_carry_m3[i];
-                pan.height_m[i] += c / pan.lattice.cell_area_m2;
                 pan.spill_carry_m3[i] = 0.0;
                 let content = pan.fields.take_carry_share(i, 1.0);
-                pan.fields.put(i, &content, pan.lattice.cell_area_m2);
+                pan.put_on_top(i, c / pan.lattice.cell_area_m2, &content);
                 returned += c;
             }
             let emptied = (stalled || (pan.height_m[i] <= 0.0 && !self.draining[i]))

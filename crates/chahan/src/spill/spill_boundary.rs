@@ -179,7 +179,7 @@ pub fn spill(
         let f = height_m[i];
         if f > k {
             let o = f - k; // 3.11
-            fields.spill_share(i, o / f, area);
+            fields.spill_top_into(i, f, i, o, area);
             height_m[i] = k;
             carry_m3[i] += o * area;
             spilled += o * area;

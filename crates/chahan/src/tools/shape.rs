@@ -540,7 +540,7 @@ pub fn displace(
         // What the tool cuts out carries its share of every field (`Fields`), handed on with
         // each part of it in proportion to its volume.
         let removed_m3 = (f - floor) * area;
-        let removed = body.fields.take_share(j, (f - floor) / f, area);
+        let removed = body.fields.take_top_m3(j, f, f - floor, area);
         body.height_m[j] = floor;
         body.disturbed = true;
         // A blade takes up only what lies over its top face (it slides under the rice; what
@@ -620,9 +620,7 @@ pub fn displace(
                     (next + tan_theta * d).min(body.height_m[q] + headroom(&body.height_m, q));
                 let put = (rest / area).min(cap - body.height_m[q]);
                 if put > 0.0 {
-                    body.height_m[q] += put;
-                    body.fields
-                        .put(q, &portion(&removed, put * area / removed_m3), area);
+                    body.put_on_top(q, put, &portion(&removed, put * area / removed_m3));
                     rest -= put * area;
                     if rest <= 0.0 {
                         break;
@@ -634,9 +632,7 @@ pub fn displace(
             if let Some(&(q, _)) = ahead.first() {
                 let room = headroom(&body.height_m, q);
                 let put = (rest / area).min(room);
-                body.height_m[q] += put;
-                body.fields
-                    .put(q, &portion(&removed, put * area / removed_m3), area);
+                body.put_on_top(q, put, &portion(&removed, put * area / removed_m3));
                 rest -= put * area;
             }
         }
@@ -646,9 +642,7 @@ pub fn displace(
         }
         if rest > 0.0 {
             // The tool covers the whole floor: nowhere to go; the rice stays (never lost).
-            body.height_m[j] += rest / area;
-            body.fields
-                .put(j, &portion(&removed, rest / removed_m3), area);
+            body.put_on_top(j, rest / area, &portion(&removed, rest / removed_m3));
             t.pushed_m3 -= rest;
         }
     }
@@ -693,9 +687,7 @@ fn spread_to_free_neighbours(
     while let Some(i) = queue.pop_front() {
         if i != start && room[i] > 0.0 {
             let put = (rest / area).min(room[i]);
-            body.height_m[i] += put;
-            body.fields
-                .put(i, &portion(parcel.0, put * area / parcel.1), area);
+            body.put_on_top(i, put, &portion(parcel.0, put * area / parcel.1));
             rest -= put * area;
             if rest <= 0.0 {
                 return 0.0;

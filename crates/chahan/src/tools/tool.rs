@@ -620,14 +620,16 @@ pub fn stamp(
     let sum: f64 = w.iter().sum();
     if sum > 0.0 {
         let scale = volume_m3 / (sum * l.cell_area_m2);
-        for (f, wi) in heap.height_m.iter_mut().zip(&w) {
-            *f += wi * scale;
-        }
         let area = heap.lattice.cell_area_m2;
         for (i, wi) in w.iter().enumerate() {
             if *wi > 0.0 {
-                heap.fields.put(i, &portion(content, wi / sum), area);
+                let h = heap.height_m[i];
+                heap.fields
+                    .put_top_m3(i, h, wi * scale, &portion(content, wi / sum), area);
             }
+        }
+        for (f, wi) in heap.height_m.iter_mut().zip(&w) {
+            *f += wi * scale;
         }
     } else {
         heap.deposit(x, z, volume_m3, content);

@@ -20,9 +20,9 @@
 //! pan over the rim); below the rim it met the wall from inside and stays in the pan. So rice
 //! leaves the pan only by crossing the rim with a velocity.
 
-use crate::base::math::Vec3;
+use crate::base::math::{Quat, Vec3};
 use crate::base::rng;
-use crate::heightfield::heap::{Content, Heap};
+use crate::heightfield::heap::{floor_depth_m, Content, Heap, LayeredContent};
 use crate::motion::pose::PanPose;
 use crate::spill::free_fall::{FreeFall, Particle, Phase};
 
@@ -70,6 +70,13 @@ pub struct Column {
     pub volume_m3: f64,
     /// What it carries of each field riding on the rice (`Fields`), unit × m³.
     pub content: Content,
+    /// The part of `content` that was the floor layer (`heightfield::heap::FLOOR_LAYER_M`) of
+    /// the column, unit × m³: it lands under the rest, or over it if the flight turned the
+    /// column over.
+    pub floor_content: Content,
+    /// World angular velocity of the floor the column left, rad/s: a column that leaves whole
+    /// keeps the rotation it had on the floor, and turns by it through its flight.
+    pub spin_rad_s: Vec3,
     /// Base in the pan frame at the last check, m.
     pub previous_local_m: Vec3,
     /// How far inside the floor's outline its base was at the last check (pan frame, m).
@@ -93,6 +100,19 @@ impl Column {
     pub fn velocity_at(&self, t_s: f64, gravity_m_s2: f64) -> Vec3 {
         let s = t_s - self.launch_time_s;
         self.velocity_m_s + Vec3::new(0.0, -gravity_m_s2 * s, 0.0)
+    }
+    /// Whether the column lands upside down at time `t_s` on a floor of world normal
+    /// `floor_normal`: its axis, turned by its spin since launch, points into the floor.
+    pub fn lands_turned_over(&self, t_s: f64, floor_normal: Vec3) -> bool {
+        let w = self.spin_rad_s.length();
+        let axis = if w > 0.0 {
+            let turn =
+                Quat::from_axis_angle(self.spin_rad_s * (1.0 / w), w * (t_s - self.launch_time_s));
+            turn.rotate(self.normal)
+        } else {
+            self.normal
+        };
+        axis.dot(floor_normal) < 0.0
     }
     /// Highest point the base reached above its launch (world y, m) in a flight of
     /// `flight_s`: the ballistic apex `v²/2g`, or where it was caught if that came first.
@@ -195,7 +215,13 @@ impl Airborne {
                     let pose = interpolate(pose0, pose1, t0_s, t1_s, t);
                     let at = pose.to_local(c.position_at(t, gravity_m_s2));
                     let xz = pan.container.clamp_inside(at.x, at.z, 0.0);
-                    pan.deposit(xz[0], xz[1], c.volume_m3, &c.content);
+                    let layers = LayeredContent {
+                        total: c.content,
+                        floor: c.floor_content,
+                    };
+                    let floor_m3 = floor_depth_m(c.height_m) * pan.lattice.cell_area_m2;
+                    let turned = c.lands_turned_over(t, pose.orientation.rotate(Vec3::Y));
+                    pan.deposit_column(xz[0], xz[1], c.volume_m3, floor_m3, &layers, turned);
                     if self.arrived_s.len() != pan.lattice.len() {
                         self.arrived_s = vec![f64::NEG_INFINITY; pan.lattice.len()];
                     }
@@ -409,6 +435,8 @@ mod tests {
             height_m,
             volume_m3: volume,
             content: [0.0; MAX_FIELDS],
+            floor_content: [0.0; MAX_FIELDS],
+            spin_rad_s: Vec3::ZERO,
             previous_local_m: at,
             inside_m: pan.container.inside_distance(at.x, at.z),
             point: pan.lattice.nearest(at.x, at.z) as u32,

@@ -41,6 +41,7 @@ pub fn take_off(
 ) -> TakeOff {
     let area = pan.lattice.cell_area_m2;
     let normal = now.pose.orientation.rotate(Vec3::Y);
+    let spin = floor_spin_rad_s(now);
     let mut out = TakeOff::default();
     let mut time_sum = 0.0;
     for i in 0..pan.lattice.len() {
@@ -86,7 +87,7 @@ pub fn take_off(
             ),
         };
         let volume = h * area;
-        let content = pan.fields.take_share(i, 1.0, area);
+        let layers = pan.fields.take_column(i, area);
         pan.height_m[i] = 0.0;
         pan.disturbed = true;
         airborne.columns.push(Column {
@@ -99,7 +100,9 @@ pub fn take_off(
             normal,
             height_m: h,
             volume_m3: volume,
-            content,
+            content: layers.total,
+            floor_content: layers.floor,
+            spin_rad_s: spin,
             previous_local_m: Vec3::new(x, 0.0, z),
             inside_m: pan.container.inside_distance(x, z),
             point: i as u32,
@@ -112,6 +115,20 @@ pub fn take_off(
         out.mean_time_s = time_sum / out.volume_m3;
     }
     out
+}
+
+/// World angular velocity of the floor at `sample`, rad/s, from its velocity field
+/// `v(r) = v₀ + ω × R r`: with the pan's world axes `e_x, e_y, e_z`, `∂v/∂x = ω × e_x` and
+/// `∂v/∂z = ω × e_z`, so `ω·e_x = −(∂v/∂z)·e_y`, `ω·e_y = −(∂v/∂x)·e_z`, `ω·e_z = (∂v/∂x)·e_y`.
+pub fn floor_spin_rad_s(sample: &FloorSample) -> Vec3 {
+    let q = sample.pose.orientation;
+    let (ex, ey, ez) = (
+        q.rotate(Vec3::new(1.0, 0.0, 0.0)),
+        q.rotate(Vec3::Y),
+        q.rotate(Vec3::new(0.0, 0.0, 1.0)),
+    );
+    let [_, vx, vz] = sample.velocity_m_s;
+    ex * (-vz.dot(ey)) + ey * (-vx.dot(ez)) + ez * vx.dot(ey)
 }
 
 /// Cubic Hermite position and velocity at fraction `s` of an interval of `span_s` between two
