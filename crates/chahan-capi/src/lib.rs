@@ -13,7 +13,7 @@ use std::cell::RefCell;
 use chahan::recording;
 use chahan::replay;
 use chahan::{Container, LatticeSpec, Model, PanPose, Params, Quat, SimConfig, Simulation, Vec3};
-use chahan::{RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
+use chahan::{IngredientSpec, RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
 
 pub const ABI_VERSION: u32 = 1;
 pub const OK: i32 = 0;
@@ -428,6 +428,17 @@ pub fn scene_of(sim: &Simulation, hz: f64) -> Result<RecordedScene, String> {
         mu_kinetic: Some(c.params.mu_kinetic),
         seed: Some(c.seed),
         hz: Some(hz),
+        ingredients: sim
+            .additions()
+            .iter()
+            .map(|a| IngredientSpec {
+                name: a.name.to_string(),
+                volume_m3: a.volume_m3,
+                at_m: a.at_m,
+                radius_m: a.radius_m,
+                time_s: a.time_s,
+            })
+            .collect(),
     })
 }
 

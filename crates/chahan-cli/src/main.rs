@@ -156,14 +156,23 @@ struct ReplayArgs {
     /// print one JSON object instead of the table
     #[arg(long)]
     json: bool,
+    /// lay an ingredient on the rice at the start (NAME:VOLUME_M3:X:Z:RADIUS_M, pan frame, m;
+    /// NAME one of egg, scallion, ham), or pour it in at TIME_S with a sixth field; repeatable,
+    /// added to the recording's scene's own
+    #[arg(long, value_name = "NAME:V:X:Z:R[:T]", value_parser = chahan::IngredientSpec::parse)]
+    ingredient: Vec<chahan::IngredientSpec>,
 }
 
 fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
     let (csv, plot_path, json, file) = (a.csv, a.plot, a.json, a.file);
     let text =
         std::fs::read_to_string(&file).map_err(|e| CliError::Failed(format!("{file}: {e}")))?;
-    let recording =
+    let mut recording =
         chahan::recording::parse(&text).map_err(|e| CliError::Failed(format!("{file}: {e}")))?;
+    if !a.ingredient.is_empty() {
+        let scene = recording.scene.get_or_insert_with(Default::default);
+        scene.ingredients.extend(a.ingredient.iter().cloned());
+    }
     // The recording's scene, then the flags given on the command line over it.
     let mut config = chahan::SimConfig::default();
     if let Some(scene) = &recording.scene {
@@ -179,8 +188,20 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
     let mut progress = Progress::new("replay", total);
     let mut rows: Vec<[f64; 7]> = Vec::with_capacity(total as usize);
     let mut rim = replay::RimSpread::default();
+    // Each step's Lacey index per ingredient (ingredients poured later join mid-run).
+    let mut lacey: Vec<Vec<(&'static str, Option<f64>)>> = Vec::new();
     let steps = replay::replay(&mut sim, &recording, hz, |s, k| {
         rim.add(s);
+        if !s.ingredients().is_empty() {
+            lacey.push(
+                s.ingredient_report()
+                    .iter()
+                    .map(|g| (g.name, g.lacey_pan))
+                    .collect(),
+            );
+        } else {
+            lacey.push(Vec::new());
+        }
         let v = s.volumes();
         rows.push([
             s.time_s(),
@@ -197,8 +218,23 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
     progress.finish();
     let v = sim.volumes();
     if let Some(path) = &csv {
-        write_csv(path, &rows)?;
+        write_csv(path, &rows, &lacey)?;
     }
+    let ingredients: Vec<serde_json::Value> = sim
+        .ingredient_report()
+        .iter()
+        .map(|g| {
+            serde_json::json!({
+                "name": g.name,
+                "volume_pan_m3": g.volume_pan_m3,
+                "volume_plate_m3": g.volume_plate_m3,
+                "volume_total_m3": g.volume_total_m3,
+                "volume_added_m3": g.added_m3,
+                "lacey_index": g.lacey_pan,
+                "lacey_index_plate": g.lacey_plate,
+            })
+        })
+        .collect();
     if let Some(path) = &plot_path {
         write_volume_plot(path, &file, &rows, v.initial_m3)?;
     }
@@ -223,6 +259,8 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
             "spill_rim_spread_m": rim.spread_m(sim.pan().container.perimeter_m()),
             // The served pile's top over the plate's floor: what the app's plating line reports.
             "plate_pile_height_m": sim.plate().height_m.iter().fold(0.0_f64, |a, &h| a.max(h)),
+            // Each ingredient's books and its Lacey index (mixing/lacey.rs; null: undefined).
+            "ingredients": ingredients,
         });
         println!("{obj}");
     } else {
@@ -249,6 +287,17 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
         }
         println!("  {:<10} {:>12.3}", "initial", ml(v.initial_m3));
         println!("  closure error (relative): {:.2e}", v.closure_rel_error());
+        for g in sim.ingredient_report() {
+            let m = |x: Option<f64>| x.map_or("—".to_string(), |m| format!("{m:.3}"));
+            println!(
+                "  {:<10} {:>8.3} mL in the pan, {:>8.3} on the plate; Lacey index {} (pan), {} (plate)",
+                g.name,
+                ml(g.volume_pan_m3),
+                ml(g.volume_plate_m3),
+                m(g.lacey_pan),
+                m(g.lacey_plate)
+            );
+        }
         if let Some(p) = &plot_path {
             println!("  plot: {}", p.display());
         }
@@ -259,13 +308,39 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn write_csv(path: &Path, rows: &[[f64; 7]]) -> Result<(), CliError> {
-    let mut out = String::from("time_s,volume_pan_m3,volume_air_m3,volume_plate_m3,volume_counter_m3,spilled_this_step_m3,volume_tool_m3\n");
-    for r in rows {
+/// One row per step; a `lacey_<name>` column per ingredient (empty before it was added, or
+/// where the index is undefined).
+fn write_csv(
+    path: &Path,
+    rows: &[[f64; 7]],
+    lacey: &[Vec<(&'static str, Option<f64>)>],
+) -> Result<(), CliError> {
+    let mut names: Vec<&str> = Vec::new();
+    for step in lacey {
+        for (n, _) in step {
+            if !names.contains(n) {
+                names.push(n);
+            }
+        }
+    }
+    let mut out = String::from("time_s,volume_pan_m3,volume_air_m3,volume_plate_m3,volume_counter_m3,spilled_this_step_m3,volume_tool_m3");
+    for n in &names {
+        out.push_str(&format!(",lacey_{n}"));
+    }
+    out.push('\n');
+    for (k, r) in rows.iter().enumerate() {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{}",
             r[0], r[1], r[2], r[3], r[4], r[5], r[6]
         ));
+        for n in &names {
+            let m = lacey
+                .get(k)
+                .and_then(|s| s.iter().find(|(m, _)| m == n))
+                .and_then(|(_, m)| *m);
+            out.push_str(&m.map_or(",".to_string(), |m| format!(",{m}")));
+        }
+        out.push('\n');
     }
     std::fs::write(path, out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))
 }

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 
 use chahan::recording::Recording;
 use chahan::PanPose;
-use chahan::RecordedScene;
 use chahan::ToolKind;
+use chahan::{IngredientSpec, RecordedScene};
 use chahan::{LatticeSpec, Model, Params};
 use chahan::{Quat, Vec3};
 
@@ -40,6 +40,19 @@ pub fn scene(volume_m3: f64) -> RecordedScene {
         mu_kinetic: Some(p.mu_kinetic),
         seed: Some(1),
         hz: Some(HZ),
+        ingredients: Vec::new(),
+    }
+}
+
+/// The egg of `toss-in-the-egg`: 50 mL of scrambled egg laid on the near (−x) half of the
+/// serving, a disc of 6 cm radius centred 5 cm from the floor's centre.
+pub fn egg_on_one_side() -> IngredientSpec {
+    IngredientSpec {
+        name: "egg".into(),
+        volume_m3: 5e-5,
+        at_m: [-0.05, 0.0],
+        radius_m: 0.06,
+        time_s: None,
     }
 }
 
@@ -59,6 +72,17 @@ pub fn shipped() -> Vec<(&'static str, Recording)> {
         (
             "chef-toss.jsonl",
             chef_toss(&ChefToss::default()).with_scene(scene(SERVING_M3)),
+        ),
+        (
+            "toss-in-the-egg.jsonl",
+            chef_toss(&ChefToss {
+                tosses: 20,
+                ..ChefToss::default()
+            })
+            .with_scene(RecordedScene {
+                ingredients: vec![egg_on_one_side()],
+                ..scene(SERVING_M3)
+            }),
         ),
         (
             "spatula-push.jsonl",
@@ -443,6 +467,7 @@ mod tests {
             ("tip-out.jsonl", 9.0, 0.0, 120.0, 1e-9),
             // the front lifts by up to 15° (sampled at 120 Hz, so within 0.2° of the peak)
             ("chef-toss.jsonl", 4.0, -15.0, 15.0, 0.2),
+            ("toss-in-the-egg.jsonl", 8.0, -15.0, 15.0, 0.2),
             ("spatula-push.jsonl", 13.9, 0.0, 0.0, 1e-9),
             ("scoop-to-plate.jsonl", 34.5, 0.0, 25.0, 1e-9),
         ];
@@ -530,7 +555,7 @@ mod tests {
     fn write_all_writes_every_file() {
         let dir = std::env::temp_dir().join(format!("chahan-recordings-{}", std::process::id()));
         let paths = write_all(&dir).unwrap();
-        assert_eq!(paths.len(), 7);
+        assert_eq!(paths.len(), 8);
         for path in &paths {
             parse(&std::fs::read_to_string(path).unwrap()).unwrap();
         }

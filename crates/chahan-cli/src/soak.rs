@@ -260,6 +260,17 @@ fn sim_fault(sim: &Simulation) -> Option<String> {
 /// Runs the soak.
 /// Registers a share that grows from 0.2 to 0.9 across the pan (an ingredient laid on one
 /// side) on the serving; returns its total, unit × m³.
+/// Egg laid on one side and scallion poured over the middle (3 % and 1 % of the serving),
+/// where they fit: their books are held like the field's (`worst_field_closure`).
+fn add_ingredients(sim: &mut Simulation) {
+    let c = sim.pan().container.clone();
+    let [cx, cz] = c.centre();
+    let r = 0.4 * c.inradius_m();
+    let serving = sim.volumes().initial_m3;
+    let _ = sim.lay_ingredient("egg", 0.03 * serving, [cx - 0.5 * r, cz], r);
+    let _ = sim.add_ingredient("scallion", 0.01 * serving, [cx, cz], 0.5 * r);
+}
+
 fn add_share_field(sim: &mut Simulation) -> Result<f64, CliError> {
     let l = &sim.pan().lattice;
     let r = l.x.iter().fold(1e-9f64, |m, &x| m.max(x.abs()));
@@ -312,6 +323,7 @@ pub fn run(
         }
         let mut sim = Simulation::new(config).map_err(|err| CliError::Usage(err.to_string()))?;
         let field_registered = add_share_field(&mut sim)?;
+        add_ingredients(&mut sim);
         let mut episode_s = 0.0;
         'episode: while episode_s < episode_len_s && (r.steps < total || episode_s == 0.0) {
             let (what, rec) = motion(&mut d, hz);
@@ -366,7 +378,11 @@ pub fn run(
                     r.worst_closure = if c.is_nan() { f64::INFINITY } else { c };
                     r.worst_closure_at = here(t);
                 }
-                let fc = (sim.field_total(0) - field_registered).abs() / field_registered;
+                let mut fc = (sim.field_total(0) - field_registered).abs() / field_registered;
+                for g in sim.ingredient_report() {
+                    let e = (g.volume_total_m3 - g.added_m3).abs() / g.added_m3;
+                    fc = if e.is_nan() { f64::NAN } else { fc.max(e) };
+                }
                 if fc.is_nan() || fc > r.worst_field_closure {
                     r.worst_field_closure = if fc.is_nan() { f64::INFINITY } else { fc };
                     r.worst_field_closure_at = here(t);

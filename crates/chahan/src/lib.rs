@@ -69,6 +69,7 @@ pub(crate) mod draw;
 pub(crate) mod flow;
 pub(crate) mod heightfield;
 pub(crate) mod io;
+pub(crate) mod mixing;
 pub(crate) mod motion;
 pub(crate) mod slide;
 pub(crate) mod spill;
@@ -86,14 +87,19 @@ pub use base::rng::uniform;
 pub use heightfield::container::{Container, ContainerError};
 pub use heightfield::heap::{Content, Fields, Heap, LayeredContent, FLOOR_LAYER_M, MAX_FIELDS};
 pub use heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
-pub use io::recorded_scene::{RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
+pub use io::recorded_scene::{IngredientSpec, RecordedScene, MAX_STEP_HZ, MIN_STEP_HZ};
 /// Recordings: the JSON Lines format, its strict parser (`recording::parse`) and writer.
 pub use io::recording;
 /// The one replay loop every target shares (`replay::replay`, `replay::step_count`).
 pub use io::replay;
+pub use mixing::ingredient::{Addition, GrainShape, Ingredient, Preset, PRESETS};
+pub use mixing::lacey::{lacey_index, GRAIN_VOLUME_M3, SAMPLE_SIDE_M};
 pub use motion::kinematics::PanMotion;
 pub use motion::pose::PanPose;
-pub use simulation::{ConfigError, Scene, SimConfig, Simulation};
+pub use simulation::{
+    ConfigError, IngredientReport, Scene, SimConfig, Simulation, MAX_POUR_PARTICLES,
+    POUR_HEIGHT_ABOVE_RIM_M,
+};
 pub use spill::free_fall::{FreeFall, Particle, Phase};
 pub use spill::spill_boundary::capacity_m3;
 pub use tools::shape::{ToolKind, ToolParams};
@@ -109,8 +115,11 @@ pub mod internals {
     pub use crate::flow::repose_collapse;
     pub use crate::heightfield::{container, heap, lattice};
     pub use crate::io::recorded_scene;
+    pub use crate::mixing::{ingredient, lacey};
     pub use crate::motion::{kinematics, pose};
-    pub use crate::slide::{deformation_surface, sliding, volume_correction, wall_reaction};
+    pub use crate::slide::{
+        deformation_surface, group_carry, sliding, volume_correction, wall_reaction,
+    };
     pub use crate::spill::{free_fall, spill_boundary};
     pub use crate::tools::{shape, tool};
     pub use crate::toss::{airborne, takeoff};

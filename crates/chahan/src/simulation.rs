@@ -14,9 +14,12 @@ use crate::flow::repose_collapse;
 use crate::heightfield::container::{Container, ContainerError};
 use crate::heightfield::heap::{Content, Fields, Heap};
 use crate::heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
+use crate::mixing::ingredient::{preset, Addition, Ingredient};
+use crate::mixing::lacey::lacey_index;
 use crate::motion::kinematics::{FloorHistory, Kinematics, PanMotion};
 use crate::motion::pose::PanPose;
 use crate::slide::deformation_surface::{self, Surface};
+use crate::slide::group_carry::{self, CarryScratch};
 use crate::slide::sliding::{self, Sliding};
 use crate::slide::volume_correction;
 use crate::slide::wall_reaction;
@@ -184,6 +187,12 @@ pub struct Simulation {
     /// The pan's fields as they were at `previous_height_m` (a push the wall holds is undone
     /// to both).
     fields_before_step: Fields,
+    /// Buffers of the fields' carry with the sliding group (`slide/group_carry.rs`).
+    group_carry: CarryScratch,
+    /// The ingredients on the rice (`mixing/`), each carried by one of the pan's fields.
+    ingredients: Vec<Ingredient>,
+    /// Every laying and pouring so far, in order (a recording's scene is written from it).
+    additions: Vec<Addition>,
 }
 
 impl Simulation {
@@ -267,6 +276,9 @@ impl Simulation {
             stats: StepStats::default(),
             tool: None,
             fields_before_step: Fields::default(),
+            group_carry: CarryScratch::default(),
+            ingredients: Vec::new(),
+            additions: Vec::new(),
             config,
         };
         sim.draw();
@@ -311,6 +323,8 @@ impl Simulation {
         }
         self.pan_volume_m3 = self.pan.volume_m3();
         self.initial_volume_m3 = self.pan_volume_m3;
+        self.ingredients.iter_mut().for_each(|g| g.added_m3 = 0.0);
+        self.additions.clear();
         self.draw();
         Ok(())
     }
@@ -428,9 +442,21 @@ impl Simulation {
                     added,
                     self.pan_volume_m3,
                 );
-                self.pan
-                    .fields
-                    .redistribute(&self.pan.previous_height_m, &self.pan.height_m);
+                if self.pan.fields.count() > 0 {
+                    let moved = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
+                    let d = [
+                        moved.centroid_m[0] - group.centroid_m[0],
+                        moved.centroid_m[1] - group.centroid_m[1],
+                    ];
+                    group_carry::carry_fields(
+                        &self.pan.lattice,
+                        &self.pan.previous_height_m,
+                        &self.pan.height_m,
+                        d,
+                        &mut self.pan.fields,
+                        &mut self.group_carry,
+                    );
+                }
                 pushed = Some((surface, added));
             }
         }
@@ -987,6 +1013,247 @@ impl Simulation {
                 t.heap.fields = Fields::empty(count, t.heap.lattice.len());
             }
         }
+    }
+}
+
+/// How high over the pan's rim an ingredient is dropped from (`Simulation::add_ingredient`), m:
+/// a hand tipping a bowl a few centimetres above the pan.
+pub const POUR_HEIGHT_ABOVE_RIM_M: f64 = 0.05;
+/// Most free-fall particles one pour makes (larger pours make larger pieces).
+pub const MAX_POUR_PARTICLES: usize = 600;
+/// Random stream of the pours' drop points (apart from the draw's and the spill's).
+const POUR_STREAM: u64 = 0x706f_7572;
+
+/// What one ingredient's books and mixing are, for HUDs, the CLI and tests.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IngredientReport {
+    pub name: &'static str,
+    /// In the pan (heightfield and its spill carry), on the plate, and everywhere (pan,
+    /// plate, counter, tool, air), m³.
+    pub volume_pan_m3: f64,
+    pub volume_plate_m3: f64,
+    pub volume_total_m3: f64,
+    /// Everything laid and poured in, m³ (`volume_total_m3` to rounding).
+    pub added_m3: f64,
+    /// Lacey index over the pan's rice and over the plate's (`mixing/lacey.rs`); `None` where
+    /// it is not defined there (no rice, or none of this ingredient).
+    pub lacey_pan: Option<f64>,
+    pub lacey_plate: Option<f64>,
+}
+
+/// Ingredients (issue 18): named fields that share the rice's volume, laid on it or poured in.
+impl Simulation {
+    /// The field carrying ingredient `name`, registered (at share 0 everywhere) the first
+    /// time it is asked for.
+    fn ingredient_field(&mut self, name: &str) -> Result<usize, StepError> {
+        let preset = preset(name).map_err(StepError::Heights)?;
+        if preset.name == "rice" {
+            return Err(StepError::Heights(
+                "rice is what the ingredients share the volume with: add it as the serving".into(),
+            ));
+        }
+        if let Some(k) = self.ingredients.iter().position(|g| g.preset.name == name) {
+            return Ok(self.ingredients[k].field);
+        }
+        let zeros = vec![0.0; self.pan.lattice.len()];
+        let field = self.add_field(&zeros)?;
+        self.ingredients.push(Ingredient {
+            preset,
+            field,
+            added_m3: 0.0,
+        });
+        Ok(field)
+    }
+
+    /// Checks a lay or a pour: a known ingredient, a positive volume that still fits the pan,
+    /// a disc inside its floor.
+    fn check_ingredient(
+        &self,
+        name: &str,
+        volume_m3: f64,
+        at_m: [f64; 2],
+        radius_m: f64,
+    ) -> Result<(), StepError> {
+        preset(name).map_err(StepError::Heights)?;
+        let c = &self.pan.container;
+        let capacity = c.area_m2() * c.wall_height_m().max(MIN_CAPACITY_DEPTH_M);
+        let v = self.volumes();
+        let held = v.pan_m3 + v.air_m3 + v.tool_m3;
+        if !volume_m3.is_finite() || volume_m3 <= 0.0 || held + volume_m3 > capacity {
+            return Err(StepError::Heights(format!(
+                "{name}: volume {volume_m3} m³ must be finite, positive and fit the pan ({:.3e} m³ left of {capacity:.3e})",
+                (capacity - held).max(0.0)
+            )));
+        }
+        if !at_m[0].is_finite() || !at_m[1].is_finite() || !c.contains(at_m[0], at_m[1]) {
+            return Err(StepError::Heights(format!(
+                "{name}: centre {at_m:?} m must be a point of the pan's floor (pan frame x, z)"
+            )));
+        }
+        if !radius_m.is_finite() || radius_m <= 0.0 || radius_m > c.inradius_m() {
+            return Err(StepError::Heights(format!(
+                "{name}: radius {radius_m} m must be positive and at most the floor's {} m",
+                c.inradius_m()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Lays `volume_m3` of ingredient `name` evenly on top of the pan's rice over the disc of
+    /// `radius_m` around pan-frame (x, z) `at_m` (a scene's start: the egg on one side). The
+    /// rice in the pan grows by it. Refused, changing nothing, for an unknown name, a volume
+    /// that is not positive or does not fit, or a disc off the floor.
+    pub fn lay_ingredient(
+        &mut self,
+        name: &str,
+        volume_m3: f64,
+        at_m: [f64; 2],
+        radius_m: f64,
+    ) -> Result<(), StepError> {
+        if self.step_index > 0 {
+            return Err(StepError::Heights(format!(
+                "{name}: ingredients are laid before the first step; pour them in later (add_ingredient)"
+            )));
+        }
+        self.check_ingredient(name, volume_m3, at_m, radius_m)?;
+        let field = self.ingredient_field(name)?;
+        self.record_addition(field, volume_m3, at_m, radius_m, None);
+        let l = &self.pan.lattice;
+        let r2 = radius_m * radius_m;
+        let mut under: Vec<usize> = (0..l.len())
+            .filter(|&i| {
+                let (dx, dz) = (l.x[i] - at_m[0], l.z[i] - at_m[1]);
+                dx * dx + dz * dz <= r2
+            })
+            .collect();
+        if under.is_empty() {
+            under.push(l.nearest(at_m[0], at_m[1]));
+        }
+        let dh = volume_m3 / (l.cell_area_m2 * under.len() as f64);
+        let mut content = [0.0; crate::heightfield::heap::MAX_FIELDS];
+        content[field] = dh * self.pan.lattice.cell_area_m2;
+        for i in under {
+            self.pan.put_on_top(i, dh, &content);
+        }
+        self.pan.previous_height_m.clone_from(&self.pan.height_m);
+        self.pan.disturbed = true;
+        self.pan_volume_m3 = self.pan.volume_m3();
+        self.asleep = None;
+        self.draw();
+        Ok(())
+    }
+
+    /// Pours `volume_m3` of ingredient `name` into the pan: free-fall particles dropped from
+    /// [`POUR_HEIGHT_ABOVE_RIM_M`] above the rim over the disc of `radius_m` around pan-frame
+    /// (x, z) `at_m`, at rest in the world; they fall, land on the rice and join the heap where
+    /// they fall (a pan moved meanwhile catches them elsewhere, or the counter does). Refused,
+    /// changing nothing, like [`Simulation::lay_ingredient`].
+    pub fn add_ingredient(
+        &mut self,
+        name: &str,
+        volume_m3: f64,
+        at_m: [f64; 2],
+        radius_m: f64,
+    ) -> Result<(), StepError> {
+        self.check_ingredient(name, volume_m3, at_m, radius_m)?;
+        let field = self.ingredient_field(name)?;
+        self.record_addition(field, volume_m3, at_m, radius_m, Some(self.time_s));
+        let l = &self.pan.lattice;
+        let unit = l.cell_area_m2 * l.spacing_m;
+        let count = ((volume_m3 / unit).ceil() as usize).clamp(1, MAX_POUR_PARTICLES);
+        let each = volume_m3 / count as f64;
+        let diameter = l.spacing_m * libm::cbrt(each / unit);
+        let pose = self.kinematics.motion().pose;
+        let y = self.pan.container.wall_height_m() + POUR_HEIGHT_ABOVE_RIM_M;
+        let stream = POUR_STREAM ^ self.step_index.wrapping_mul(0x9e37_79b9);
+        for k in 0..count as u64 {
+            // Uniform over the disc: radius ∝ √u.
+            let r =
+                radius_m * libm::sqrt(crate::base::rng::uniform(self.config.seed, stream, 2 * k));
+            let phi = core::f64::consts::TAU
+                * crate::base::rng::uniform(self.config.seed, stream, 2 * k + 1);
+            let local = Vec3::new(
+                at_m[0] + r * libm::cos(phi),
+                y,
+                at_m[1] + r * libm::sin(phi),
+            );
+            let local = if self.pan.container.contains(local.x, local.z) {
+                local
+            } else {
+                Vec3::new(at_m[0], y, at_m[1])
+            };
+            let mut content = [0.0; crate::heightfield::heap::MAX_FIELDS];
+            content[field] = each;
+            self.free_fall
+                .particles
+                .push(crate::spill::free_fall::Particle {
+                    position_m: pose.to_world(local),
+                    velocity_m_s: Vec3::ZERO,
+                    volume_m3: each,
+                    content,
+                    diameter_m: diameter,
+                    phase: crate::spill::free_fall::Phase::Flight,
+                    previous_local_m: local,
+                    inside_pan: false,
+                });
+        }
+        self.asleep = None;
+        Ok(())
+    }
+
+    /// Books an addition: the rice put in, the ingredient's own total, the scene's log.
+    fn record_addition(
+        &mut self,
+        field: usize,
+        volume_m3: f64,
+        at_m: [f64; 2],
+        radius_m: f64,
+        time_s: Option<f64>,
+    ) {
+        self.initial_volume_m3 += volume_m3;
+        let g = self
+            .ingredients
+            .iter_mut()
+            .find(|g| g.field == field)
+            .expect("registered before it is added");
+        g.added_m3 += volume_m3;
+        self.additions.push(Addition {
+            name: g.preset.name,
+            volume_m3,
+            at_m,
+            radius_m,
+            time_s,
+        });
+    }
+
+    /// Every laying and pouring so far, in order.
+    pub fn additions(&self) -> &[Addition] {
+        &self.additions
+    }
+
+    /// The ingredients laid or poured so far, in the order they were first added.
+    pub fn ingredients(&self) -> &[Ingredient] {
+        &self.ingredients
+    }
+
+    /// Each ingredient's volumes and Lacey indices now.
+    pub fn ingredient_report(&self) -> Vec<IngredientReport> {
+        self.ingredients
+            .iter()
+            .map(|g| {
+                let pan = self.pan.fields.totals(self.pan.lattice.cell_area_m2)[g.field];
+                let plate = self.plate.fields.totals(self.plate.lattice.cell_area_m2)[g.field];
+                IngredientReport {
+                    name: g.preset.name,
+                    volume_pan_m3: pan,
+                    volume_plate_m3: plate,
+                    volume_total_m3: self.field_total(g.field),
+                    added_m3: g.added_m3,
+                    lacey_pan: lacey_index(&self.pan, g.field),
+                    lacey_plate: lacey_index(&self.plate, g.field),
+                }
+            })
+            .collect()
     }
 }
 

@@ -34,7 +34,14 @@ fn shipped() -> Vec<(String, Recording)> {
         .map(|p| {
             let text = std::fs::read_to_string(&p).unwrap();
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            (name, recording::parse(&text).unwrap())
+            let mut rec = recording::parse(&text).unwrap();
+            // A scene's ingredients bring rice that carries none of these two fields (so the
+            // field of ones would read less than 1 there): their own books are
+            // `tests/mixing.rs`'s; here the motion is what is judged.
+            if let Some(scene) = rec.scene.as_mut() {
+                scene.ingredients.clear();
+            }
+            (name, rec)
         })
         .collect();
     out.sort_by(|a, b| a.0.cmp(&b.0));

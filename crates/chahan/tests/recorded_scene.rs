@@ -27,6 +27,9 @@ fn a_scene_written_into_a_header_reads_back_the_same() {
         mu_kinetic: Some(0.45),
         seed: Some(9_007_199_254_740_993),
         hz: Some(90.0),
+        ingredients: vec![
+            chahan::IngredientSpec::parse("scallion:2e-5:0.01:-0.02:0.03:0.25").unwrap(),
+        ],
     };
     let rec = Recording::from_fn("d", 120.0, 0.1, |_| PanPose::default()).with_scene(scene.clone());
     let back = parse(&rec.to_jsonl()).expect("parses");

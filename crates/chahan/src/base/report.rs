@@ -37,6 +37,7 @@ impl std::error::Error for StepError {}
 /// Volumes of rice, m³. `pan + air + plate + counter = initial` to rounding.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Volumes {
+    /// All the rice put in: the serving and every ingredient laid or poured since.
     pub initial_m3: f64,
     /// In the pan's heightfield.
     pub pan_m3: f64,

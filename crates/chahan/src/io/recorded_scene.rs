@@ -38,6 +38,140 @@ pub struct RecordedScene {
     pub seed: Option<u64>,
     /// Simulation steps per second the recording was made at, Hz.
     pub hz: Option<f64>,
+    /// Ingredients laid on the rice at the start or poured in later (`"ingredients"`).
+    pub ingredients: Vec<IngredientSpec>,
+}
+
+/// One ingredient of a scene: `{"name":"egg","volume_m3":5e-5,"at":[x,z],"radius_m":0.06}`
+/// lays it on top of the rice at the start (`Simulation::lay_ingredient`); with
+/// `"time_s":T` it is poured in at T instead (`Simulation::add_ingredient`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IngredientSpec {
+    pub name: String,
+    pub volume_m3: f64,
+    /// Centre of the disc it covers, pan frame (x, z), m.
+    pub at_m: [f64; 2],
+    pub radius_m: f64,
+    /// When it is poured in, s; `None`: laid at the start.
+    pub time_s: Option<f64>,
+}
+
+impl IngredientSpec {
+    /// Reads `text` as `NAME:VOLUME_M3:X:Z:RADIUS_M[:TIME_S]` (the CLI's `--ingredient`).
+    pub fn parse(text: &str) -> Result<IngredientSpec, String> {
+        let parts: Vec<&str> = text.split(':').collect();
+        if !(5..=6).contains(&parts.len()) {
+            return Err(format!(
+                "{text:?}: expected NAME:VOLUME_M3:X:Z:RADIUS_M[:TIME_S], e.g. egg:5e-5:-0.05:0:0.05"
+            ));
+        }
+        let num = |k: usize, what: &str| -> Result<f64, String> {
+            parts[k]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{text:?}: {what} {:?} is not a number", parts[k]))
+        };
+        let spec = IngredientSpec {
+            name: parts[0].to_string(),
+            volume_m3: num(1, "VOLUME_M3")?,
+            at_m: [num(2, "X")?, num(3, "Z")?],
+            radius_m: num(4, "RADIUS_M")?,
+            time_s: if parts.len() == 6 {
+                Some(num(5, "TIME_S")?)
+            } else {
+                None
+            },
+        };
+        spec.check()
+            .map_err(|(field, m)| format!("{text:?}: {field} {m}"))?;
+        Ok(spec)
+    }
+
+    /// What the parser alone can refuse (a simulation refuses the rest by name): the field and
+    /// why.
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        crate::mixing::ingredient::preset(&self.name).map_err(|e| ("name", e))?;
+        if self.volume_m3 <= 0.0 {
+            return Err((
+                "volume_m3",
+                format!("{} m³ must be positive", self.volume_m3),
+            ));
+        }
+        if self.radius_m <= 0.0 {
+            return Err(("radius_m", format!("{} m must be positive", self.radius_m)));
+        }
+        if let Some(t) = self.time_s {
+            if t < 0.0 {
+                return Err(("time_s", format!("{t} s must be ≥ 0")));
+            }
+        }
+        Ok(())
+    }
+
+    fn to_json(&self) -> String {
+        let mut s = format!(
+            "{{\"name\":{},\"volume_m3\":{},\"at\":[{},{}],\"radius_m\":{}",
+            Value::from(self.name.as_str()),
+            self.volume_m3,
+            self.at_m[0],
+            self.at_m[1],
+            self.radius_m
+        );
+        if let Some(t) = self.time_s {
+            s.push_str(&format!(",\"time_s\":{t}"));
+        }
+        s.push('}');
+        s
+    }
+
+    fn from_json(k: usize, v: &Value) -> Result<IngredientSpec, SceneError> {
+        let field = |f: &str| format!("ingredients[{k}].{f}");
+        let map = v
+            .as_object()
+            .ok_or_else(|| err(&format!("ingredients[{k}]"), "must be a JSON object"))?;
+        const KEYS: [&str; 5] = ["name", "volume_m3", "at", "radius_m", "time_s"];
+        if let Some(key) = map.keys().find(|key| !KEYS.contains(&key.as_str())) {
+            return Err(err(
+                &field(key),
+                format!(
+                    "is not an ingredient field (expected one of {})",
+                    KEYS.join(", ")
+                ),
+            ));
+        }
+        let need = |f: &str| -> Result<f64, SceneError> {
+            number(map, f)
+                .map_err(|e| err(&field(f), e.message))?
+                .ok_or_else(|| err(&field(f), "is missing"))
+        };
+        let name = text(map, "name")
+            .map_err(|e| err(&field("name"), e.message))?
+            .ok_or_else(|| err(&field("name"), "is missing"))?;
+        let at = match map.get("at") {
+            Some(Value::Array(a))
+                if a.len() == 2 && a.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)) =>
+            {
+                [a[0].as_f64().unwrap_or(0.0), a[1].as_f64().unwrap_or(0.0)]
+            }
+            Some(_) => {
+                return Err(err(
+                    &field("at"),
+                    "must be [x, z], two numbers (m, pan frame)",
+                ))
+            }
+            None => return Err(err(&field("at"), "is missing")),
+        };
+        let spec = IngredientSpec {
+            name: name.to_string(),
+            volume_m3: need("volume_m3")?,
+            at_m: at,
+            radius_m: need("radius_m")?,
+            time_s: number(map, "time_s").map_err(|e| err(&field("time_s"), e.message))?,
+        };
+        spec.check().map_err(|(f, m)| err(&field(f), m))?;
+        Ok(spec)
+    }
 }
 
 /// What is wrong with a header's scene: the field (`scene.lattice`, …) and why.
@@ -80,7 +214,7 @@ impl RecordedScene {
             field: "scene".into(),
             message: "must be a JSON object".into(),
         })?;
-        const KEYS: [&str; 7] = [
+        const KEYS: [&str; 8] = [
             "volume_m3",
             "container",
             "lattice",
@@ -88,6 +222,7 @@ impl RecordedScene {
             "parameters",
             "seed",
             "hz",
+            "ingredients",
         ];
         if let Some(k) = map.keys().find(|k| !KEYS.contains(&k.as_str())) {
             return Err(err(
@@ -160,6 +295,15 @@ impl RecordedScene {
                 ));
             }
         }
+        match map.get("ingredients") {
+            None => {}
+            Some(Value::Array(list)) => {
+                for (k, v) in list.iter().enumerate() {
+                    s.ingredients.push(IngredientSpec::from_json(k, v)?);
+                }
+            }
+            Some(_) => return Err(err("ingredients", "must be a JSON array")),
+        }
         // What only the parameters together can tell (θ in range, μ_k ≤ μ_s, ...).
         let mut config = SimConfig::default();
         s.apply(&mut config);
@@ -205,6 +349,14 @@ impl RecordedScene {
         }
         if let Some(hz) = self.hz {
             parts.push(format!("\"hz\":{hz}"));
+        }
+        if !self.ingredients.is_empty() {
+            let list: Vec<String> = self
+                .ingredients
+                .iter()
+                .map(IngredientSpec::to_json)
+                .collect();
+            parts.push(format!("\"ingredients\":[{}]", list.join(",")));
         }
         format!("{{{}}}", parts.join(","))
     }

@@ -2,6 +2,7 @@
 //! so that a seed and a recording give the same bits on every target.
 
 use crate::base::report::StepError;
+use crate::io::recorded_scene::IngredientSpec;
 use crate::io::recording::Recording;
 use crate::simulation::Simulation;
 
@@ -10,8 +11,10 @@ pub fn step_count(recording: &Recording, hz: f64) -> u64 {
     libm::ceil(recording.duration_s() * hz - 1e-9).max(0.0) as u64
 }
 
-/// Puts the pan at the recording's first pose (and the tool, if it has one), then steps at `hz` through the recording,
-/// calling `after_step` after every step. Returns the number of steps.
+/// Puts the pan at the recording's first pose (and the tool, if it has one), lays the scene's
+/// ingredients, then steps at `hz` through the recording (pouring the scene's timed
+/// ingredients in at their times), calling `after_step` after every step. Returns the number
+/// of steps.
 pub fn replay(
     sim: &mut Simulation,
     recording: &Recording,
@@ -30,9 +33,31 @@ pub fn replay(
     if let (Some(kind), Some(pose)) = (recording.tool, recording.tool_pose_at(0.0)) {
         sim.set_tool(Some(kind), pose)?;
     }
+    // The scene's ingredients: laid on the rice now, or poured in at their times.
+    let mut pours: Vec<&IngredientSpec> = Vec::new();
+    for g in recording.scene.iter().flat_map(|s| &s.ingredients) {
+        match g.time_s {
+            None => sim.lay_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?,
+            Some(_) => pours.push(g),
+        }
+    }
+    pours.sort_by(|a, b| {
+        a.time_s
+            .partial_cmp(&b.time_s)
+            .unwrap_or(core::cmp::Ordering::Equal)
+    });
+    let mut next_pour = 0;
     let dt = 1.0 / hz;
     let steps = step_count(recording, hz);
     for k in 1..=steps {
+        // A pour timed within this step starts with it.
+        while let Some(g) = pours.get(next_pour) {
+            if g.time_s.unwrap_or(0.0) > (k - 1) as f64 * dt + 1e-12 {
+                break;
+            }
+            sim.add_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?;
+            next_pour += 1;
+        }
         if let Some(tool) = recording.tool_pose_at(k as f64 * dt) {
             sim.set_tool_pose(tool)?;
         }

@@ -1,0 +1,410 @@
+//! The fields ride with the sliding group (issue 18): the deformation surface and the volume
+//! correction (2.15–2.17) change the heights of the whole group at once, and what rides on the
+//! rice (an ingredient's share, heat) must move with the rice those heights say moved — locally,
+//! upwind, never pooled over the group (a slide moves the rice, it does not mix it).
+//!
+//! The slide changes each height by `Δh_i = after − before` and keeps the group's volume. The
+//! rice that moved is found as a *flux* along the direction of the slide `d̂` (the group
+//! centroid's shift, 2.2): the floor is cut into strips one spacing wide along `d̂`; in each
+//! strip, taken from its back to its front, the rice crossing between consecutive points is
+//! what the points behind gained or lost in sum, `q_{p→p+1} = q_{p−1→p} − Δh_p` (the
+//! one-dimensional continuity equation, integrated). What a strip does not balance within
+//! itself reaches its front point, and crosses between the strips' front points the same way,
+//! in the order of the strips across `d̂`. Every move is between near points and carries its
+//! donor's column — both layers, at their own values — so totals are conserved, no value leaves
+//! the range of those it came from, and nothing is carried further than the rice is.
+//!
+//! The moves are applied in as few equal Jacobi parts as keep every donor's outflow within its
+//! column ([`MAX_SUBSTEPS`] at most); a donor asked for more than it holds (an empty point the
+//! flux must pass through) gives what it holds, and the heights left over (those, and rounding)
+//! are settled by [`Fields::redistribute`].
+
+use crate::heightfield::heap::{floor_depth_m, Fields, FLOOR_LAYER_M};
+use crate::heightfield::lattice::Lattice;
+
+/// Most parts the slide's moves are applied in. Each part is a Jacobi pass (every move takes
+/// its share of its donor as the part found it), so a point passes on at most its own column
+/// per part: a flux of k columns needs k parts. One part where the flux is under a column keeps
+/// the upwind scheme's smearing least.
+pub const MAX_SUBSTEPS: usize = 8;
+
+/// Buffers of the carry, kept between steps.
+#[derive(Clone, Debug, Default)]
+pub struct CarryScratch {
+    /// Heights carried with the columns, m.
+    carried_m: Vec<f64>,
+    /// Depth of the carried floor layer, m.
+    floor_depth_m: Vec<f64>,
+    /// Points of the group ordered by strip, then along `d̂`: (strip, along, point).
+    order: Vec<(i64, f64, u32)>,
+    /// The moves, in upwind order.
+    moves: Vec<Move>,
+    /// Each point's outflow (all its moves), m.
+    out_m: Vec<f64>,
+    /// The state at the start of a part (Jacobi).
+    start_m: Vec<f64>,
+    start_floor: Vec<f64>,
+    start_fields: Fields,
+}
+
+/// One move of the slide's flux: `height_m` of rice from point `from` to its neighbour in the
+/// strip `to`; `behind` is the point on `from`'s other side in the strip (its upwind
+/// neighbour, for the limiter), `NONE` where there is none or the move crosses strips.
+#[derive(Clone, Copy, Debug)]
+struct Move {
+    from: u32,
+    to: u32,
+    behind: u32,
+    height_m: f64,
+}
+
+const NONE: u32 = u32::MAX;
+
+/// The moves that take the heights `before_m` to `after_m` along `d̂`, in upwind order.
+fn plan_moves(
+    lattice: &Lattice,
+    before_m: &[f64],
+    after_m: &[f64],
+    dir: [f64; 2],
+    order: &mut Vec<(i64, f64, u32)>,
+    moves: &mut Vec<Move>,
+) {
+    order.clear();
+    moves.clear();
+    let across = [-dir[1], dir[0]];
+    for i in 0..lattice.len() {
+        if before_m[i] > 0.0 || after_m[i] > 0.0 {
+            let (x, z) = (lattice.x[i], lattice.z[i]);
+            let t = (x * across[0] + z * across[1]) / lattice.spacing_m;
+            let s = x * dir[0] + z * dir[1];
+            order.push((libm::floor(t + 0.5) as i64, s, i as u32));
+        }
+    }
+    order.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+    // Along each strip, back to front; each strip's front point and what it is left with.
+    let mut fronts: Vec<(u32, f64)> = Vec::new();
+    let mut k = 0;
+    while k < order.len() {
+        let strip = order[k].0;
+        let mut q = 0.0; // rice crossing into the current point from behind, m
+        while k < order.len() && order[k].0 == strip {
+            let p = order[k].2;
+            let gain = after_m[p as usize] - before_m[p as usize];
+            let out = q - gain;
+            match order.get(k + 1) {
+                Some(&(next_strip, _, next)) if next_strip == strip => {
+                    let in_strip = |j: usize| match order.get(j) {
+                        Some(&(st, _, q)) if st == strip => q,
+                        _ => NONE,
+                    };
+                    let (back, ahead) =
+                        (if k > 0 { in_strip(k - 1) } else { NONE }, in_strip(k + 2));
+                    if out > 0.0 {
+                        moves.push(Move {
+                            from: p,
+                            to: next,
+                            behind: back,
+                            height_m: out,
+                        });
+                    } else if out < 0.0 {
+                        moves.push(Move {
+                            from: next,
+                            to: p,
+                            behind: ahead,
+                            height_m: -out,
+                        });
+                    }
+                }
+                _ => fronts.push((p, out)),
+            }
+            q = out;
+            k += 1;
+        }
+    }
+    // Across the strips' front points, in the order of the strips.
+    let mut q = 0.0;
+    for w in 0..fronts.len() {
+        let (p, left) = fronts[w];
+        let out = q + left;
+        if let Some(&(next, _)) = fronts.get(w + 1) {
+            if out > 0.0 {
+                moves.push(Move {
+                    from: p,
+                    to: next,
+                    behind: NONE,
+                    height_m: out,
+                });
+            } else if out < 0.0 {
+                moves.push(Move {
+                    from: next,
+                    to: p,
+                    behind: NONE,
+                    height_m: -out,
+                });
+            }
+        }
+        q = out;
+    }
+}
+
+/// Carries `fields` with the rice the slide moved from the heights `before_m` to `after_m`,
+/// along the group's shift `d_m`.
+pub fn carry_fields(
+    lattice: &Lattice,
+    before_m: &[f64],
+    after_m: &[f64],
+    d_m: [f64; 2],
+    fields: &mut Fields,
+    scratch: &mut CarryScratch,
+) {
+    if fields.count() == 0 {
+        return;
+    }
+    let CarryScratch {
+        carried_m,
+        floor_depth_m: floor_d,
+        order,
+        moves,
+        out_m,
+        start_m,
+        start_floor,
+        start_fields,
+    } = scratch;
+    carried_m.clear();
+    carried_m.extend_from_slice(before_m);
+    floor_d.clear();
+    floor_d.extend(before_m.iter().map(|&h| floor_depth_m(h)));
+    let shift = libm::hypot(d_m[0], d_m[1]);
+    if shift > 0.0 {
+        let dir = [d_m[0] / shift, d_m[1] / shift];
+        plan_moves(lattice, before_m, after_m, dir, order, moves);
+        // Parts: as many as the largest outflow is columns (a column passes on at most
+        // itself per part), at most MAX_SUBSTEPS.
+        out_m.clear();
+        out_m.resize(lattice.len(), 0.0);
+        for mv in moves.iter() {
+            out_m[mv.from as usize] += mv.height_m;
+        }
+        // Donors with one move only are limited (a strip's interior); others move upwind.
+        let mut single_move = vec![0u8; lattice.len()];
+        for mv in moves.iter() {
+            let c = &mut single_move[mv.from as usize];
+            *c = c.saturating_add(1);
+        }
+        let mut most = 1.0f64;
+        for (o, &b) in out_m.iter().zip(before_m) {
+            if *o > 0.0 && b > 0.0 {
+                most = most.max(o / b);
+            }
+        }
+        let parts = (libm::ceil(most) as usize).clamp(1, MAX_SUBSTEPS);
+        for _ in 0..parts {
+            // Jacobi: every move takes its share of its donor as the part found it.
+            start_m.clone_from(carried_m);
+            start_floor.clone_from(floor_d);
+            start_fields.clone_from(fields);
+            out_m.iter_mut().for_each(|o| *o = 0.0);
+            for mv in moves.iter() {
+                out_m[mv.from as usize] += mv.height_m / parts as f64;
+            }
+            for mv in moves.iter() {
+                let (from, to, m) = (mv.from as usize, mv.to as usize, mv.height_m);
+                let have = start_m[from];
+                if have <= 0.0 {
+                    continue;
+                }
+                let out = out_m[from];
+                let dh = (m / parts as f64) * if out > have { have / out } else { 1.0 };
+                // The donor's column moves as it stands: each layer in proportion, carrying
+                // its value as the limiter sets it.
+                let share = dh / have;
+                let courant = if out > have { 1.0 } else { out / have };
+                let single = mv.behind != NONE && single_move[from] == 1;
+                let floor_moved = start_floor[from] * share;
+                let upper_moved = (have - start_floor[from]) * share;
+                floor_d[from] -= floor_moved;
+                floor_d[to] += floor_moved;
+                for f in 0..fields.count() {
+                    let c = &start_fields.content_m[f];
+                    let fl = &start_fields.floor_m[f];
+                    let layer = |p: usize, floor: bool| -> Option<(f64, f64)> {
+                        if p == NONE as usize {
+                            return None;
+                        }
+                        let depth = if floor {
+                            start_floor[p]
+                        } else {
+                            start_m[p] - start_floor[p]
+                        };
+                        let content = if floor { fl[p] } else { c[p] - fl[p] };
+                        (depth > 0.0).then_some((content, depth))
+                    };
+                    let mut moved = [0.0; 2];
+                    for (k, floor) in [true, false].into_iter().enumerate() {
+                        let thick = if floor { floor_moved } else { upper_moved };
+                        let Some((content, depth)) = layer(from, floor) else {
+                            continue;
+                        };
+                        let own = content / depth;
+                        let value = if single {
+                            limited(
+                                own,
+                                layer(mv.behind as usize, floor).map(|(c, d)| c / d),
+                                layer(to, floor).map(|(c, d)| c / d),
+                                courant,
+                                (content, depth, thick),
+                            )
+                        } else {
+                            own
+                        };
+                        moved[k] = thick * value;
+                    }
+                    fields.floor_m[f][from] -= moved[0];
+                    fields.floor_m[f][to] += moved[0];
+                    fields.content_m[f][from] -= moved[0] + moved[1];
+                    fields.content_m[f][to] += moved[0] + moved[1];
+                }
+                carried_m[from] -= dh;
+                carried_m[to] += dh;
+            }
+        }
+    }
+    relayer(fields, carried_m, floor_d);
+    fields.redistribute(carried_m, after_m);
+}
+
+/// The value a move carries out of a layer whose own value is `own`, with `behind` the value
+/// of the layer upwind of it and `ahead` the receiver's: the upwind value corrected towards
+/// `ahead` by van Leer's limiter, `φ(r) = (r + |r|)/(1 + |r|)`, `r = (own − behind)/(ahead −
+/// own)`, scaled by `(1 − courant)/2` (second order where the field is smooth, first order at
+/// an extreme, so the upwind scheme's smearing of an edge is mostly undone). Clamped so that it
+/// lies between `own` and `ahead` and leaves the donor's rest between `own` and `behind`: no
+/// move makes a new extreme. `donor` is the layer's (content, depth) and the depth moved.
+fn limited(
+    own: f64,
+    behind: Option<f64>,
+    ahead: Option<f64>,
+    courant: f64,
+    donor: (f64, f64, f64),
+) -> f64 {
+    let (Some(behind), Some(ahead)) = (behind, ahead) else {
+        return own;
+    };
+    let jump = ahead - own;
+    if jump == 0.0 {
+        return own;
+    }
+    let r = (own - behind) / jump;
+    let phi = (r + r.abs()) / (1.0 + r.abs());
+    let mut value = own + 0.5 * (1.0 - courant) * phi * jump;
+    let (lo, hi) = (own.min(ahead), own.max(ahead));
+    value = value.clamp(lo, hi);
+    // What stays behind: (content − thick · value) / (depth − thick) within [own, behind].
+    let (content, depth, thick) = donor;
+    let rest = depth - thick;
+    if rest > 0.0 && thick > 0.0 {
+        let (rlo, rhi) = (own.min(behind), own.max(behind));
+        let from_hi = (content - rhi * rest) / thick; // the value that leaves the rest at rhi
+        let from_lo = (content - rlo * rest) / thick;
+        let (vlo, vhi) = (from_hi.min(from_lo), from_hi.max(from_lo));
+        value = value.clamp(vlo.max(lo).min(hi), vhi.min(hi).max(lo));
+    }
+    value
+}
+
+/// After the carry, a point's floor layer holds what was carried there of the floor layers,
+/// `depth_m` deep, not `min(h, FLOOR_LAYER_M)`: the difference moves across the boundary
+/// between the layers, at the value of the layer it leaves.
+fn relayer(fields: &mut Fields, height_m: &[f64], depth_m: &[f64]) {
+    for (i, (&h, &depth)) in height_m.iter().zip(depth_m).enumerate() {
+        let target = floor_depth_m(h);
+        if depth == target || h <= 0.0 {
+            continue;
+        }
+        for (c, fl) in fields.content_m.iter_mut().zip(fields.floor_m.iter_mut()) {
+            if depth > target {
+                // The floor layer is too deep: its top goes to the upper layer.
+                if depth > 0.0 {
+                    fl[i] -= fl[i] * ((depth - target) / depth);
+                }
+            } else {
+                // Too thin: it takes the bottom of the upper layer.
+                let upper = h - depth;
+                if upper > 0.0 {
+                    fl[i] += (c[i] - fl[i]) * ((target - depth) / upper);
+                }
+            }
+            if h <= FLOOR_LAYER_M {
+                fl[i] = c[i];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heightfield::container::Container;
+    use crate::heightfield::lattice::LatticeSpec;
+
+    /// A flat layer on a square lattice whose heights shift by one spacing along +x (what a
+    /// rigid slide of a band does): the moves carry a share laid on the band's back half
+    /// forward by that spacing, exactly, and mix nothing.
+    #[test]
+    fn a_band_shifted_one_spacing_carries_its_share_one_spacing() {
+        let c = Container::square_tray();
+        let l = Lattice::new(&c, LatticeSpec::Square { spacing_m: 0.02 }).unwrap();
+        let n = l.len();
+        let band = |x: f64| (-0.06..0.06).contains(&x);
+        let before: Vec<f64> = (0..n)
+            .map(|i| if band(l.x[i]) { 0.01 } else { 0.0 })
+            .collect();
+        let after: Vec<f64> = (0..n)
+            .map(|i| if band(l.x[i] - 0.02) { 0.01 } else { 0.0 })
+            .collect();
+        let share: Vec<f64> = (0..n)
+            .map(|i| {
+                if band(l.x[i]) && l.x[i] < 0.0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut fields = Fields::default();
+        fields
+            .push(
+                share.iter().zip(&before).map(|(s, h)| s * h).collect(),
+                &before,
+            )
+            .unwrap();
+        let total: f64 = fields.content_m[0].iter().sum();
+        carry_fields(
+            &l,
+            &before,
+            &after,
+            [0.02, 0.0],
+            &mut fields,
+            &mut CarryScratch::default(),
+        );
+        let got: f64 = fields.content_m[0].iter().sum();
+        assert!((got / total - 1.0).abs() < 1e-12, "{got} vs {total}");
+        for i in 0..n {
+            let v = if after[i] > 0.0 {
+                fields.content_m[0][i] / after[i]
+            } else {
+                0.0
+            };
+            let want = if band(l.x[i] - 0.02) && l.x[i] - 0.02 < 0.0 {
+                1.0
+            } else {
+                0.0
+            };
+            assert!(
+                (v - want).abs() < 1e-9,
+                "point {i} at x = {}: {v}, want {want}",
+                l.x[i]
+            );
+        }
+    }
+}
