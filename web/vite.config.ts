@@ -1,3 +1,4 @@
+import { fileURLToPath } from 'node:url';
 import { defineConfig, type Plugin } from 'vitest/config';
 
 /** Writes precache.json: the bundle's files, which the service worker (public/sw.js) caches. */
@@ -17,6 +18,10 @@ export default defineConfig({
   base: './',
   publicDir: 'public',
   plugins: [precacheList()],
+  // The one binding: the npm package's sources (packages/chahan), not a copy.
+  resolve: {
+    alias: [{ find: /^chahan$/, replacement: fileURLToPath(new URL('../packages/chahan/src/index.ts', import.meta.url)) }],
+  },
   build: {
     target: 'es2022',
     // three.js alone is ~600 kB minified; that is expected, not a problem worth a warning.

@@ -11,12 +11,12 @@
  * adaptive quality: 0 high … 4 lowest; without it the drawing adapts to the frame rate).
  */
 import './style.css';
-import { ChahanModule } from './wasm/chahan';
+import { ChahanModule } from 'chahan';
 import { showFatal } from './ui/messages';
 import { rendererName, webgl2Problem } from './scene/stage';
 import { isSoftwareRenderer, QUALITY_LEVELS } from './scene/quality';
 import { LATTICE_PRESETS } from './sim/presets';
-import { findModel } from './wasm/abi';
+import { findModel } from 'chahan';
 import type { Settings } from './ui/gui';
 
 declare global {

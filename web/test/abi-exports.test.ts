@@ -7,7 +7,7 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { OPTIONAL_EXPORTS, REQUIRED_EXPORTS } from '../src/wasm/abi';
+import { OPTIONAL_EXPORTS, REQUIRED_EXPORTS } from 'chahan';
 import { wasmPath } from './wasm-module';
 
 /** Names followed by `(` in the header: its function declarations. */

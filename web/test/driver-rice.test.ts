@@ -7,7 +7,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { ChahanModule, ChahanSim } from '../src/wasm/chahan';
+import type { ChahanModule, ChahanSim } from 'chahan';
 import { quatAngle, tiltOf } from '../src/math/pose';
 import { PanControl } from '../src/input/pan-control';
 import { PanDriver } from '../src/input/pan-driver';

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { PoseGlitchFilter, ScalarGlitchFilter } from '../src/input/glitch-filter';
 import { quatAxisAngle } from '../src/math/pose';
-import type { Pose } from '../src/wasm/chahan';
+import type { Pose } from 'chahan';
 
 const at = (x: number, angle = 0): Pose => ({ p: [x, 0.15, 0], q: quatAxisAngle([0, 0, 1], angle) });
 

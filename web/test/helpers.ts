@@ -1,4 +1,4 @@
-import type { Pose, Quat } from '../src/wasm/chahan';
+import type { Pose, Quat } from 'chahan';
 import { quatAngle, rotateVec, tiltOf } from '../src/math/pose';
 import { PanControl } from '../src/input/pan-control';
 import { PanDriver } from '../src/input/pan-driver';

@@ -11,7 +11,7 @@ import { GamepadInput, STICK_MAX_TILT_Z } from '../src/input/gamepad';
 import { PhoneInput, phoneTilt, quatFromDeviceOrientation, shakeFromAcceleration } from '../src/input/phone';
 import { gripToPanPose, HANDLE_OFFSET, pickGrip, XRInput } from '../src/input/xr';
 import { poseMul, quatAngle, quatAxisAngle, quatFromTilt, rotateVec, tiltOf, vecLen, vecSub } from '../src/math/pose';
-import type { Pose } from '../src/wasm/chahan';
+import type { Pose } from 'chahan';
 import { drive, KeyFrames, plusXDrop, testKeyboard, timedKey } from './helpers';
 
 describe('pose math', () => {

@@ -10,7 +10,7 @@
 import { readdirSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { RecordingParseError, type ChahanModule } from '../src/wasm/chahan';
+import { RecordingParseError, type ChahanModule } from 'chahan';
 import { loadChahan } from './wasm-module';
 
 const root = resolve(__dirname, '../..');

@@ -1,9 +1,9 @@
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { newHeader, type Recording } from '../src/recording/format';
-import { ChahanError, Model, RecordingParseError, type ChahanModule } from '../src/wasm/chahan';
+import { newHeader, type Recording } from 'chahan';
+import { ChahanError, Model, RecordingParseError, type ChahanModule } from 'chahan';
 import { loadChahan } from './wasm-module';
-import { Recorder } from '../src/recording/recorder';
+import { Recorder } from 'chahan';
 import { quatAngle, quatAxisAngle } from '../src/math/pose';
 
 const HEADER = '{"format":"chahan-recording","version":1,"units":{"time":"s","position":"m","orientation":"quaternion xyzw, pan-local to world"},"frame":"world, y up, gravity -y","description":"test","hz":120}';

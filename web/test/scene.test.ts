@@ -1,10 +1,10 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { ChahanModule } from '../src/wasm/chahan';
+import type { ChahanModule } from 'chahan';
 import { loadChahan } from './wasm-module';
-import { Container, CONTAINER_NAMES, LatticeKind, Model, MODELS, Param } from '../src/wasm/abi';
+import { Container, CONTAINER_NAMES, LatticeKind, Model, MODELS, Param } from 'chahan';
 import { settingsFromScene } from '../src/recording/scene';
 import { LATTICE_PRESETS } from '../src/sim/presets';
-import { newHeader } from '../src/recording/format';
+import { newHeader } from 'chahan';
 
 let mod: ChahanModule;
 beforeAll(async () => {

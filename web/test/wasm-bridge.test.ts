@@ -6,9 +6,9 @@
 import { existsSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { Body, ChahanError, ChahanModule, Container, LatticeKind, Model, Param, type Pose, type Volumes } from '../src/wasm/chahan';
+import { Body, ChahanError, ChahanModule, Container, LatticeKind, Model, Param, type Pose, type Volumes } from 'chahan';
 import { quatAxisAngle } from '../src/math/pose';
-import { newHeader } from '../src/recording/format';
+import { newHeader } from 'chahan';
 
 const wasmPath = resolve(__dirname, '../public/chahan.wasm');
 let mod: ChahanModule;

@@ -4,7 +4,7 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { ChahanModule } from '../src/wasm/chahan';
+import { ChahanModule } from 'chahan';
 
 export const wasmPath = resolve(__dirname, '../public/chahan.wasm');
 

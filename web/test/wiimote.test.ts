@@ -6,7 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { PanControl } from '../src/input/pan-control';
 import { attitudeFromGravity, commands, parseMotionPlus, parseReport, WiimoteFusion, WiimoteInput } from '../src/input/wiimote';
 import { quatAxisAngle, rotateVec } from '../src/math/pose';
-import type { Quat, Vec3 } from '../src/wasm/chahan';
+import type { Quat, Vec3 } from 'chahan';
 
 const DEG = Math.PI / 180;
 

@@ -5,7 +5,7 @@
  * Node exactly as in the page, and so that what is fed to the model is easy to log and record.
  * Quaternions are [x, y, z, w], rotating local vectors into the world, as in chahan.h.
  */
-import type { Pose, Quat, Vec3 } from '../wasm/chahan';
+import type { Pose, Quat, Vec3 } from 'chahan';
 
 export const IDENTITY_Q: Quat = [0, 0, 0, 1];
 

@@ -4,7 +4,7 @@
  * scene too (`ChahanSim.sceneJson`); this file only maps its names onto the settings panel,
  * through the one table of models and containers in wasm/abi.ts.
  */
-import { CONTAINER_NAMES, findModel, LatticeKind } from '../wasm/abi';
+import { CONTAINER_NAMES, findModel, LatticeKind } from 'chahan';
 import type { LatticePreset } from '../sim/presets';
 import type { Settings } from '../ui/gui';
 

@@ -6,7 +6,7 @@
  * is y = 0; everything solid lies below it or outside the outline.
  */
 import * as THREE from 'three';
-import type { BodyShape } from '../wasm/chahan';
+import type { BodyShape } from 'chahan';
 
 export interface OutlineInfo {
   /** Mean distance of the outline vertices from the origin, m. */

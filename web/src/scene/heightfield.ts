@@ -7,7 +7,7 @@
  * floor shows instead of a z-fighting film on it.
  */
 import * as THREE from 'three';
-import type { BodyFrame } from '../wasm/chahan';
+import type { BodyFrame } from 'chahan';
 import type { RiceTextures } from './textures';
 
 /** Rice thinner than this, m, counts as bare floor. */

@@ -11,9 +11,9 @@
  * GPU buffers; nothing here keeps a view across frames.
  */
 import * as THREE from 'three';
-import { Body, type ChahanSim } from '../wasm/chahan';
+import { Body, type ChahanSim } from 'chahan';
 import { buildPan, buildPlate } from './containers';
-import type { BodyShape } from '../wasm/chahan';
+import type { BodyShape } from 'chahan';
 import { GrainInstances, type Bounds } from './grains';
 import { outlineInfo } from './containers';
 import { HeightfieldMesh, makeRiceDepthMaterial, makeRiceMaterial } from './heightfield';

@@ -6,7 +6,7 @@
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { Pose } from '../wasm/chahan';
+import type { Pose } from 'chahan';
 
 export const COUNTER_HEIGHT = 0.9;
 /** Sim world origin in the room, m: counter top at table height, 0.4 m in front of the user. */

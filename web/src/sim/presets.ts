@@ -1,5 +1,5 @@
 /** Lattice presets offered in the GUI (thesis section 4: ring lattices n = 10..26); the models are wasm/abi.ts's MODELS. */
-import { LatticeKind } from '../wasm/abi';
+import { LatticeKind } from 'chahan';
 
 export interface LatticePreset {
   key: string;

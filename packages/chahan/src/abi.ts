@@ -1,0 +1,258 @@
+/**
+ * Constants and export signatures of the Chahan C ABI (crates/chahan-capi/include/chahan.h).
+ *
+ * Kept as a plain mirror of the header so a reviewer can diff the two side by side. Pointers are
+ * wasm32 byte offsets (u32) into the module's exported `memory`.
+ */
+
+export const CHAHAN_ABI_VERSION = 1;
+
+export const CHAHAN_OK = 0;
+export const CHAHAN_E_INVALID_ARGUMENT = -1;
+export const CHAHAN_E_NULL = -2;
+export const CHAHAN_E_PARSE = -3;
+
+export const Container = { RoundPan: 0, SquareTray: 1, BakingDish: 2 } as const;
+export type Container = (typeof Container)[keyof typeof Container];
+
+export const LatticeKind = { Ring: 0, Square: 1 } as const;
+export type LatticeKind = (typeof LatticeKind)[keyof typeof LatticeKind];
+
+export const Model = { Thesis: 0, ThesisStrict: 1, LatticeOnly: 2 } as const;
+export type Model = (typeof Model)[keyof typeof Model];
+
+/**
+ * The one table of models: the ABI code, the model's own name (`Model::name`: what a
+ * recording's scene, the CLI and `?model=` say) and the settings panel's label (also the study
+ * CSV's model column). test/abi-exports.test.ts checks the names against the model's.
+ */
+export const MODELS: readonly { code: Model; name: string; label: string }[] = [
+  { code: Model.Thesis, name: 'thesis', label: 'thesis' },
+  { code: Model.ThesisStrict, name: 'thesis-strict', label: 'thesis-strict' },
+  { code: Model.LatticeOnly, name: 'lattice-only', label: 'lattice-only [14]' },
+];
+
+/** The entry of MODELS with this code, name or label (undefined for none). */
+export function findModel(key: { code?: number; name?: string; label?: string }): (typeof MODELS)[number] | undefined {
+  return MODELS.find((m) => m.code === key.code || m.name === key.name || m.label === key.label);
+}
+
+/** Container presets' names in a recording's scene, by ABI code (checked against the model too). */
+export const CONTAINER_NAMES: Record<Container, string> = {
+  [Container.RoundPan]: 'round-pan',
+  [Container.SquareTray]: 'square-tray',
+  [Container.BakingDish]: 'baking-dish',
+};
+
+export const Param = { ReposeAngleDeg: 0, MuStatic: 1, MuKinetic: 2 } as const;
+export type Param = (typeof Param)[keyof typeof Param];
+
+/** Bodies of a simulation; each is a container with its own lattice. */
+export const Body = { Pan: 0, Plate: 1, Counter: 2 } as const;
+export type Body = (typeof Body)[keyof typeof Body];
+
+type Ptr = number;
+
+/** The module's exports exactly as chahan.h declares them (wasm32 lowering). */
+export interface ChahanExports {
+  memory: WebAssembly.Memory;
+  chahan_abi_version(): number;
+  chahan_sim_new(
+    container: number,
+    latticeKind: number,
+    latticeParam: number,
+    model: number,
+    seed: number,
+    volumeM3: number,
+  ): Ptr;
+  chahan_last_create_error(): Ptr;
+  chahan_last_create_error_len(): number;
+  chahan_sim_free(sim: Ptr): void;
+  chahan_sim_reset(sim: Ptr, seed: number): number;
+  chahan_sim_heap_mound(sim: Ptr, radiusM: number): number;
+  chahan_sim_set_param(sim: Ptr, param: number, value: number): number;
+  chahan_sim_get_param(sim: Ptr, param: number): number;
+  chahan_sim_step(
+    sim: Ptr,
+    dt: number,
+    px: number,
+    py: number,
+    pz: number,
+    qx: number,
+    qy: number,
+    qz: number,
+    qw: number,
+  ): number;
+  chahan_sim_teleport(sim: Ptr, px: number, py: number, pz: number, qx: number, qy: number, qz: number, qw: number): number;
+  chahan_sim_last_error(sim: Ptr): Ptr;
+  chahan_sim_last_error_len(sim: Ptr): number;
+  chahan_sim_volumes(sim: Ptr): Ptr;
+  chahan_sim_step_time_s(sim: Ptr): number;
+  chahan_sim_lattice_len(sim: Ptr, body: number): number;
+  chahan_sim_lattice_xz(sim: Ptr, body: number): Ptr;
+  chahan_sim_mesh_height(sim: Ptr, body: number): Ptr;
+  chahan_sim_height(sim: Ptr, body: number): Ptr;
+  chahan_sim_cell_area_m2(sim: Ptr, body: number): number;
+  chahan_sim_add_field(sim: Ptr, values: Ptr, len: number): number;
+  chahan_sim_field_count(sim: Ptr): number;
+  chahan_sim_field_total(sim: Ptr, field: number): number;
+  chahan_sim_field_content(sim: Ptr, body: number, field: number): Ptr;
+  chahan_sim_write_scene(sim: Ptr, hz: number): number;
+  chahan_sim_scene_json(sim: Ptr): Ptr;
+  chahan_sim_scene_json_len(sim: Ptr): number;
+  chahan_sim_triangle_count(sim: Ptr, body: number): number;
+  chahan_sim_triangles(sim: Ptr, body: number): Ptr;
+  chahan_sim_spacing_m(sim: Ptr, body: number): number;
+  chahan_sim_outline_len(sim: Ptr, body: number): number;
+  chahan_sim_outline_xz(sim: Ptr, body: number): Ptr;
+  chahan_sim_wall_height_m(sim: Ptr, body: number): number;
+  chahan_sim_body_pose(sim: Ptr, body: number): Ptr;
+  chahan_sim_ep_count(sim: Ptr, body: number): number;
+  chahan_sim_ep_particles(sim: Ptr, body: number): Ptr;
+  chahan_sim_ff_count(sim: Ptr): number;
+  chahan_sim_ff_particles(sim: Ptr): Ptr;
+  chahan_sim_air_count(sim: Ptr): number;
+  chahan_sim_air_particles(sim: Ptr): Ptr;
+  // The cooking tool (issue 10): optional, so that an older module still loads.
+  chahan_sim_set_tool?(sim: Ptr, kind: number, px: number, py: number, pz: number, qx: number, qy: number, qz: number, qw: number): number;
+  chahan_sim_set_tool_pose?(sim: Ptr, px: number, py: number, pz: number, qx: number, qy: number, qz: number, qw: number): number;
+  chahan_sim_tool_kind?(sim: Ptr): number;
+  chahan_sim_tool_volume_m3?(sim: Ptr): number;
+  chahan_sim_tool_pose?(sim: Ptr): Ptr;
+  chahan_sim_tool_heap_len?(sim: Ptr): number;
+  chahan_sim_tool_heap_xz?(sim: Ptr): Ptr;
+  chahan_sim_tool_heap_height?(sim: Ptr): Ptr;
+  chahan_alloc(len: number): Ptr;
+  chahan_free(ptr: Ptr, len: number): void;
+  chahan_replay(
+    recording: Ptr,
+    len: number,
+    container: number,
+    latticeKind: number,
+    latticeParam: number,
+    model: number,
+    seed: number,
+    volumeM3: number,
+    hz: number,
+    out: Ptr,
+  ): bigint;
+  // One recording parser (issue 11): the model's own, so the page and the CLI agree.
+  chahan_recording_parse(text: Ptr, len: number): Ptr;
+  chahan_recording_free(rec: Ptr): void;
+  chahan_recording_status(rec: Ptr): number;
+  chahan_recording_error(rec: Ptr): Ptr;
+  chahan_recording_error_len(rec: Ptr): number;
+  chahan_recording_error_line(rec: Ptr): number;
+  chahan_recording_sample_count(rec: Ptr): number;
+  chahan_recording_sample_stride(rec: Ptr): number;
+  chahan_recording_samples(rec: Ptr): Ptr;
+  chahan_recording_tool_kind(rec: Ptr): number;
+  chahan_recording_description(rec: Ptr): Ptr;
+  chahan_recording_description_len(rec: Ptr): number;
+  chahan_recording_scene_json(rec: Ptr): Ptr;
+  chahan_recording_scene_json_len(rec: Ptr): number;
+  // Recordings posed, counted and written by the model (issue 17): the page has no copy.
+  chahan_recording_new(samples: Ptr, count: number, stride: number, tool: number, description: Ptr, descriptionLen: number, sceneJson: Ptr, sceneJsonLen: number): Ptr;
+  chahan_recording_jsonl(rec: Ptr): Ptr;
+  chahan_recording_jsonl_len(rec: Ptr): number;
+  chahan_recording_pose_at(rec: Ptr, t: number, out: Ptr): number;
+  chahan_recording_tool_pose_at(rec: Ptr, t: number, out: Ptr): number;
+  chahan_recording_duration_s(rec: Ptr): number;
+  chahan_recording_step_count(rec: Ptr, hz: number): bigint;
+  chahan_recording_last_error(rec: Ptr): Ptr;
+  chahan_recording_last_error_len(rec: Ptr): number;
+}
+
+/** Doubles per sample of chahan_recording_samples: t, px py pz, qx qy qz qw. */
+export const CHAHAN_RECORDING_STRIDE = 8;
+/** With a tool: the above, then the tool's tpx tpy tpz tqx tqy tqz tqw. */
+export const CHAHAN_RECORDING_STRIDE_TOOL = 15;
+/** chahan_recording_tool_kind codes → the header's "tool" names (0 is none). */
+export const RECORDING_TOOL_NAMES: Record<number, string> = { 1: 'spatula', 2: 'ladle' };
+
+/** Exports an older module may lack (the bridge then goes without the tool). */
+export const OPTIONAL_EXPORTS = [
+  'chahan_sim_set_tool',
+  'chahan_sim_set_tool_pose',
+  'chahan_sim_tool_kind',
+  'chahan_sim_tool_volume_m3',
+  'chahan_sim_tool_pose',
+  'chahan_sim_tool_heap_len',
+  'chahan_sim_tool_heap_xz',
+  'chahan_sim_tool_heap_height',
+] as const satisfies readonly (keyof ChahanExports)[];
+
+/** Names the bridge requires; checked at load so a stale .wasm fails with a clear message. */
+export const REQUIRED_EXPORTS = [
+  'memory',
+  'chahan_abi_version',
+  'chahan_sim_new',
+  'chahan_last_create_error',
+  'chahan_last_create_error_len',
+  'chahan_sim_free',
+  'chahan_sim_reset',
+  'chahan_sim_heap_mound',
+  'chahan_sim_set_param',
+  'chahan_sim_get_param',
+  'chahan_sim_step',
+  'chahan_sim_teleport',
+  'chahan_sim_last_error',
+  'chahan_sim_last_error_len',
+  'chahan_sim_volumes',
+  'chahan_sim_step_time_s',
+  'chahan_sim_lattice_len',
+  'chahan_sim_lattice_xz',
+  'chahan_sim_mesh_height',
+  'chahan_sim_triangle_count',
+  'chahan_sim_triangles',
+  'chahan_sim_spacing_m',
+  'chahan_sim_outline_len',
+  'chahan_sim_outline_xz',
+  'chahan_sim_wall_height_m',
+  'chahan_sim_body_pose',
+  'chahan_sim_ep_count',
+  'chahan_sim_ep_particles',
+  'chahan_sim_ff_count',
+  'chahan_sim_ff_particles',
+  'chahan_sim_air_count',
+  'chahan_sim_air_particles',
+  'chahan_alloc',
+  'chahan_free',
+  'chahan_replay',
+  'chahan_recording_parse',
+  'chahan_recording_free',
+  'chahan_recording_status',
+  'chahan_recording_error',
+  'chahan_recording_error_len',
+  'chahan_recording_error_line',
+  'chahan_recording_sample_count',
+  'chahan_recording_sample_stride',
+  'chahan_recording_samples',
+  'chahan_recording_tool_kind',
+  'chahan_recording_description',
+  'chahan_recording_description_len',
+  'chahan_recording_scene_json',
+  'chahan_recording_scene_json_len',
+  'chahan_sim_height',
+  'chahan_sim_cell_area_m2',
+  'chahan_sim_add_field',
+  'chahan_sim_field_count',
+  'chahan_sim_field_total',
+  'chahan_sim_field_content',
+  'chahan_sim_write_scene',
+  'chahan_sim_scene_json',
+  'chahan_sim_scene_json_len',
+  'chahan_recording_new',
+  'chahan_recording_jsonl',
+  'chahan_recording_jsonl_len',
+  'chahan_recording_pose_at',
+  'chahan_recording_tool_pose_at',
+  'chahan_recording_duration_s',
+  'chahan_recording_step_count',
+  'chahan_recording_last_error',
+  'chahan_recording_last_error_len',
+] as const satisfies readonly (keyof ChahanExports)[];
+
+/** Every export ChahanExports declares is listed above (tsc fails naming the one left out). */
+type Unlisted = Exclude<keyof ChahanExports, (typeof REQUIRED_EXPORTS)[number] | (typeof OPTIONAL_EXPORTS)[number]>;
+export const EVERY_EXPORT_IS_LISTED: [Unlisted] extends [never] ? true : Unlisted = true;
