@@ -20,7 +20,12 @@ export default defineConfig({
   plugins: [precacheList()],
   // The one binding: the npm package's sources (packages/chahan), not a copy.
   resolve: {
-    alias: [{ find: /^chahan$/, replacement: fileURLToPath(new URL('../packages/chahan/src/index.ts', import.meta.url)) }],
+    alias: [
+      { find: /^chahan$/, replacement: fileURLToPath(new URL('../packages/chahan/src/index.ts', import.meta.url)) },
+      // The app serves chahan.wasm itself (public/, precached): the package's default location
+      // (next to its module, dist/chahan.wasm) does not exist in its sources.
+      { find: /^\.\/default-wasm\.js$/, replacement: fileURLToPath(new URL('./src/wasm/default-wasm.ts', import.meta.url)) },
+    ],
   },
   build: {
     target: 'es2022',

@@ -21,6 +21,7 @@ import {
   type WasmSource,
   describe,
 } from './bridge.js';
+import { defaultWasmUrl } from './default-wasm.js';
 import { Recorder } from './recorder.js';
 import type { Recording } from './recording.js';
 
@@ -162,7 +163,7 @@ let defaultModule: Promise<ChahanModule> | null = null;
  */
 export function loadChahan(source?: WasmSource): Promise<ChahanModule> {
   if (source !== undefined) return ChahanModule.load(source);
-  defaultModule ??= ChahanModule.load(new URL('./chahan.wasm', import.meta.url)).catch((e: unknown) => {
+  defaultModule ??= ChahanModule.load(defaultWasmUrl()).catch((e: unknown) => {
     defaultModule = null;
     throw e;
   });

@@ -65,13 +65,14 @@ class Heightfield {
     this.mesh.receiveShadow = true;
   }
 
-  update(frame: BodyFrame): void {
+  /** `stepped`: the model draws mesh heights from its first step on; before it, the rice heights. */
+  update(frame: BodyFrame, stepped: boolean): void {
     const n = frame.count;
     const tris = frame.triangles;
     if (n !== this.count || tris.length !== this.triangles.length) this.rebuild(frame);
     const pos = this.position;
     const xz = frame.latticeXZ;
-    const h = frame.meshHeight;
+    const h: ArrayLike<number> = stepped ? frame.meshHeight : frame.height;
     for (let i = 0; i < n; i++) {
       const hi = h[i]!;
       pos[3 * i] = xz[2 * i]!;
@@ -291,12 +292,13 @@ export class RiceObject extends THREE.Object3D {
   /** Re-reads the simulation's views (once a frame, after its steps) into the meshes. */
   update(): void {
     if (this.sim.disposed) return;
+    const stepped = this.sim.time > 0;
     for (const d of this.drawn) {
       const frame = this.sim.view(d.body);
       const p = frame.pose;
       d.group.position.set(p[0]!, p[1]!, p[2]!);
       d.group.quaternion.set(p[3]!, p[4]!, p[5]!, p[6]!).normalize();
-      d.field.update(frame);
+      d.field.update(frame, stepped);
       d.grains?.update(frame.ep, frame.epCount);
     }
     if (this.spill.length === 2) {

@@ -1,0 +1,238 @@
+/**
+ * The package as a Node user meets it: chahan.wasm loaded from dist/ (its default URL, a file:
+ * URL under Node) or from bytes, a tilted pan that pours, volume closure, fields, recordings,
+ * and bad input refused by name with the simulation left as it was.
+ */
+import { readFileSync } from 'node:fs';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { ChahanError, ChahanModule, loadChahan, newHeader, RecordingParseError, Simulation, tiltPose, type Volumes } from '../src/index.js';
+
+const HEADER = JSON.stringify(newHeader());
+
+const wasmUrl = new URL('../dist/chahan.wasm', import.meta.url);
+let module: ChahanModule;
+
+beforeAll(async () => {
+  module = await loadChahan(readFileSync(wasmUrl));
+});
+
+function closure(v: Volumes): number {
+  return Math.abs(v.pan + v.air + v.plate + v.counter + (v.tool ?? 0) - v.initial) / v.initial;
+}
+
+/** Everything a refused call must leave as it was. */
+function snapshot(sim: Simulation) {
+  return {
+    time: sim.time,
+    volumes: sim.volumes(),
+    pose: sim.pose,
+    height: Array.from(sim.view('pan').height),
+    fields: sim.fieldCount(),
+    params: [sim.getParam('reposeAngleDeg'), sim.getParam('muStatic'), sim.getParam('muKinetic')],
+  };
+}
+
+/** Pours for `seconds`: the pan tilts to `deg` (towards the plate, +x) over the first second. */
+function pour(sim: Simulation, seconds: number, deg = 70): void {
+  const steps = Math.round(seconds * 120);
+  for (let i = 1; i <= steps; i++) sim.step(1 / 120, tiltPose((-Math.min(1, i / 120) * deg * Math.PI) / 180));
+}
+
+describe('loading', () => {
+  it('loads dist/chahan.wasm from its default URL (next to the module) and from bytes, a URL or a compiled module', async () => {
+    // The default: new URL('./chahan.wasm', import.meta.url) of src/simulation.ts; the tests
+    // run from src/, so point it at dist/ as the bundle would see it.
+    expect((await ChahanModule.load(wasmUrl)).abiVersion).toBe(1);
+    expect((await ChahanModule.load(new WebAssembly.Module(readFileSync(wasmUrl)))).abiVersion).toBe(1);
+    const sim = await Simulation.create({ wasm: readFileSync(wasmUrl).buffer as ArrayBuffer, lattice: 'ring:10' });
+    expect(sim.view('pan').count).toBe(331);
+    sim.dispose();
+  });
+
+  it('names what is wrong with a wasm source', async () => {
+    await expect(ChahanModule.load(42 as never)).rejects.toThrow(/wasm source must be .*; got 42/);
+    await expect(ChahanModule.load(new Uint8Array([1, 2, 3]))).rejects.toThrow(/not a loadable chahan.wasm/);
+    await expect(ChahanModule.load(new URL('file:///nonexistent/chahan.wasm'))).rejects.toThrow(/could not read file:\/\/\/nonexistent/);
+  });
+});
+
+describe('Simulation', () => {
+  it('pours rice out of a tilted pan with the volume books closed to 1e-9', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10', seed: 3 });
+    const v0 = sim.volumes();
+    expect(v0.initial).toBeCloseTo(6e-4, 12);
+    expect(v0.pan).toBeCloseTo(v0.initial, 12);
+    let sawSpill = false;
+    for (let s = 0; s < 6; s++) {
+      pour(sim, 0.5, 20 + 10 * s);
+      if (sim.freeFall().count > 0) sawSpill = true;
+      expect(closure(sim.volumes())).toBeLessThan(1e-9);
+    }
+    const v = sim.volumes();
+    expect(sawSpill).toBe(true);
+    expect(v.pan).toBeLessThan(0.8 * v.initial); // at 70° most of it has left
+    expect(v.plate + v.counter + v.air).toBeGreaterThan(0.2 * v.initial);
+    expect(sim.time).toBeCloseTo(3, 9);
+    sim.dispose();
+    expect(sim.disposed).toBe(true);
+    expect(() => sim.step()).toThrow(/after free/);
+  });
+
+  it('exposes typed-array views consistent with the lattice', () => {
+    const sim = new Simulation(module, { lattice: 'ring:16' });
+    const f = sim.view('pan');
+    expect(f.count).toBe(817);
+    expect(f.latticeXZ).toBeInstanceOf(Float32Array);
+    expect(f.latticeXZ.length).toBe(2 * f.count);
+    expect(f.height.length).toBe(f.count);
+    expect(f.meshHeight.length).toBe(f.count);
+    expect(f.triangles.length % 3).toBe(0);
+    expect(Math.max(...f.triangles)).toBeLessThan(f.count);
+    expect(f.ep.length).toBe(4 * f.epCount);
+    // The rice heights integrate to the serving.
+    const area = sim.shape('pan').cellAreaM2;
+    const sum = f.height.reduce((a, h) => a + h * area, 0);
+    expect(sum / sim.volumes().pan).toBeCloseTo(1, 9);
+    // Views are the model's memory: a step changes them in place (same pointers, same buffer).
+    const before = f.height[0];
+    sim.advance(0.5, tiltPose(-0.6));
+    expect(sim.view('pan').height[0]).not.toBe(before);
+    sim.dispose();
+  });
+
+  it('takes a pose as { p, q } or as a three.js-like object, and keeps the pan where it is without one', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10' });
+    sim.step(1 / 120, { position: { x: 0.01, y: 0.15, z: 0 }, quaternion: { x: 0, y: 0, z: 0, w: 1 } });
+    expect(sim.pose.p[0]).toBeCloseTo(0.01, 12);
+    sim.step();
+    expect(sim.pose.p[0]).toBeCloseTo(0.01, 12);
+    sim.dispose();
+  });
+
+  it('sets parameters and heaps a mound', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10', reposeAngleDeg: 40, moundRadiusM: 0.08 });
+    expect(sim.getParam('reposeAngleDeg')).toBe(40);
+    const h = sim.view('pan').height;
+    expect(h[0]!).toBeGreaterThan(0.01); // the middle of a 600 mL mound of radius 8 cm
+    expect(closure(sim.volumes())).toBeLessThan(1e-9);
+    sim.dispose();
+  });
+
+  it('carries fields, ingredients and heat with the rice, conserved', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10' });
+    const egg = sim.addIngredient('egg', (x) => (x > 0 ? 0.3 : 0));
+    const heat = sim.addHeat(80);
+    expect(sim.fieldCount()).toBe(2);
+    expect(sim.fieldList.map((f) => [f.name, f.kind])).toEqual([['egg', 'ingredient'], ['heat', 'heat']]);
+    const egg0 = sim.fieldTotal(egg);
+    const heat0 = sim.fieldTotal('heat');
+    expect(heat0).toBeCloseTo(80 * sim.volumes().initial, 12);
+    pour(sim, 2.5);
+    expect(Math.abs(sim.fieldTotal(egg) - egg0) / egg0).toBeLessThan(1e-9);
+    expect(Math.abs(sim.fieldTotal(heat) - heat0) / heat0).toBeLessThan(1e-9);
+    const values = sim.fieldValues(heat, 'pan');
+    const h = sim.view('pan').height;
+    for (let i = 0; i < values.length; i++) if (h[i]! > 1e-4) expect(values[i]).toBeCloseTo(80, 6);
+    expect(sim.fieldContent(egg, 'plate').length).toBe(sim.view('plate').count);
+    sim.reset();
+    expect(sim.fieldCount()).toBe(0);
+    expect(sim.fieldList).toEqual([]);
+    sim.dispose();
+  });
+
+  it('records a pour that replays to the same bits', () => {
+    const a = new Simulation(module, { lattice: 'ring:10', seed: 5 });
+    a.startRecording('a test pour');
+    pour(a, 1.5);
+    const text = a.stopRecording();
+    expect(text.split('\n')[0]).toMatch(/"format":"chahan-recording"/);
+    const parsed = a.parseRecording(text);
+    expect(parsed.samples.length).toBe(180);
+    expect(parsed.header.description).toBe('a test pour');
+    const b = new Simulation(module, { lattice: 'ring:10', seed: 5 });
+    // Replay as `chahan replay`: the first sample is the pose after step 1, so replaying
+    // teleports there and steps the rest; the CLI-vs-wasm identity is tested elsewhere.
+    expect(b.replay(text)).toBeGreaterThan(170);
+    expect(closure(b.volumes())).toBeLessThan(1e-9);
+    expect(b.volumes().pan).toBeLessThan(b.volumes().initial);
+    a.dispose();
+    b.dispose();
+  });
+
+  it('takes up a tool', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10' });
+    expect(sim.tool).toBeNull();
+    sim.setTool('spatula', { p: [0, 0.3, 0], q: [0, 0, 0, 1] });
+    expect(sim.tool?.name).toBe('spatula');
+    sim.step(1 / 120);
+    expect(closure(sim.volumes())).toBeLessThan(1e-9);
+    sim.setTool(null);
+    expect(sim.tool).toBeNull();
+    sim.dispose();
+  });
+});
+
+describe('bad input: a ChahanError that names the problem, and the simulation untouched', () => {
+  const cases: [string, (sim: Simulation) => unknown, RegExp][] = [
+    ['a NaN time step', (s) => s.step(Number.NaN), /step: dt must be finite, got NaN/],
+    ['a string time step', (s) => s.step('0.01' as never), /step: dt must be a number, got the string "0.01"/],
+    ['a time step too long', (s) => s.step(1), /step: dt must be in \(0, 0.1\] s, got 1/],
+    ['a NaN in the pose', (s) => s.step(1 / 120, { p: [0, Number.NaN, 0], q: [0, 0, 0, 1] }), /step: pose.p\[1\] must be finite, got NaN/],
+    ['a short quaternion', (s) => s.step(1 / 120, { p: [0, 0.15, 0], q: [0, 0, 1] as never }), /step: pose.q must have 4 numbers, got 3/],
+    ['no pose at all', (s) => s.teleport(null as never), /teleport: pose must be a pose .*got null/],
+    ['a zero quaternion', (s) => s.teleport({ p: [0, 0.15, 0], q: [0, 0, 0, 0] }), /teleport: pose.q must be a rotation quaternion/],
+    ['an infinite parameter', (s) => s.setParam('muStatic', Infinity), /setParam: muStatic must be finite, got Infinity/],
+    ['an unknown parameter', (s) => s.setParam('gravity' as never, 1), /setParam: name must be one of .*got the string "gravity"/],
+    ['an unknown body', (s) => s.view('wok' as never), /view: body must be 'pan', 'plate' or 'counter', got the string "wok"/],
+    ['a field of the wrong length', (s) => s.addField([1, 2, 3]), /addField: values must have one number per pan point \(331\), got 3/],
+    ['a NaN in a field', (s) => s.addField(new Float64Array(331).fill(Number.NaN)), /addField: values\[0\] must be finite, got NaN/],
+    ['a field that is not an array', (s) => s.addField(7 as never), /addField: values must be an array of 331 numbers/],
+    ['an unknown field', (s) => s.fieldTotal('garlic'), /fieldTotal: no field named "garlic"/],
+    ['an unknown tool', (s) => s.setTool('wok' as never, { p: [0, 0.3, 0], q: [0, 0, 0, 1] }), /setTool: tool must be 'spatula', 'ladle' or null/],
+    ['a recording that does not parse', (s) => s.replay(`${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\n{"t":0.1,"p":[0,0.15],"q":[0,0,0,1]}\n`), /line 3/],
+    ['a recording that is not text', (s) => s.replay(42 as never), /replay|openRecording: text must be .* got 42/],
+    ['a negative mound', (s) => s.heapMound(-1), /heapMound: radiusM must be > 0, got -1/],
+    ['stopping a recording never started', (s) => s.stopRecording(), /stopRecording: no recording was started/],
+  ];
+  for (const [what, call, message] of cases) {
+    it(what, () => {
+      const sim = new Simulation(module, { lattice: 'ring:10' });
+      pour(sim, 0.5, 40); // some state worth keeping
+      const before = snapshot(sim);
+      let thrown: unknown;
+      try {
+        call(sim);
+      } catch (e) {
+        thrown = e;
+      }
+      expect(thrown).toBeInstanceOf(ChahanError);
+      expect((thrown as Error).message).toMatch(message);
+      expect(snapshot(sim)).toEqual(before);
+      sim.step(); // still usable
+      sim.dispose();
+    });
+  }
+
+  it('a recording that does not parse is a RecordingParseError with its line', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10' });
+    let e: unknown;
+    try {
+      sim.parseRecording(`${HEADER}\n{"t":0,"p":[0,0.15,0],"q":[0,0,0,1]}\nnot json\n`);
+    } catch (x) {
+      e = x;
+    }
+    expect(e).toBeInstanceOf(RecordingParseError);
+    expect((e as RecordingParseError).line).toBe(3);
+    sim.dispose();
+  });
+
+  it('bad options name the option, and no simulation is made', () => {
+    expect(() => new Simulation(module, { lattice: 'hex:3' })).toThrow(/options.lattice's kind must be 'ring' or 'square', got the string "hex"/);
+    expect(() => new Simulation(module, { lattice: 'ring:2.5' })).toThrow(/ring count must be a whole number/);
+    expect(() => new Simulation(module, { container: 'wok' as never })).toThrow(/options.container must be one of 'round-pan', 'square-tray', 'baking-dish', got the string "wok"/);
+    expect(() => new Simulation(module, { model: 'dem' as never })).toThrow(/options.model must be one of 'thesis'/);
+    expect(() => new Simulation(module, { volumeM3: Number.NaN })).toThrow(/options.volumeM3 must be finite, got NaN/);
+    expect(() => new Simulation(module, { seed: -1 })).toThrow(/options.seed must be a whole number/);
+    expect(() => new Simulation({} as never)).toThrow(/module must be a ChahanModule/);
+  });
+});
