@@ -119,7 +119,19 @@ class Heightfield {
     }
     this.triangles = t;
     this.index = new Uint32Array(t.length);
+    // A mottled colour per lattice point (fried rice is not one flat colour): the rice's
+    // colour times 0.82…1.06, and now and then a golden speck.
+    const colour = new Float32Array(3 * frame.count);
+    for (let i = 0; i < frame.count; i++) {
+      const r = hash01(7 * i + 3);
+      const k = 0.82 + 0.24 * hash01(i);
+      const gold = r > 0.9 ? 0.85 : 1;
+      colour[3 * i] = k;
+      colour[3 * i + 1] = k * gold;
+      colour[3 * i + 2] = k * gold * gold;
+    }
     const g = this.geometry;
+    g.setAttribute('color', new THREE.BufferAttribute(colour, 3));
     g.setAttribute('position', new THREE.BufferAttribute(this.position, 3).setUsage(THREE.DynamicDrawUsage));
     g.setIndex(new THREE.BufferAttribute(this.index, 1).setUsage(THREE.DynamicDrawUsage));
   }
@@ -250,7 +262,7 @@ export class RiceObject extends THREE.Object3D {
     }
     this.name = 'chahan-rice';
     const o = { pan: true, plate: true, counter: true, grains: true, spill: true, maxGrains: 20000, ...options };
-    this.riceMaterial = new THREE.MeshStandardMaterial({ color: o.riceColor ?? 0xe9cf8a, roughness: 0.7, metalness: 0 });
+    this.riceMaterial = new THREE.MeshStandardMaterial({ color: o.riceColor ?? 0xe9cf8a, roughness: 0.7, metalness: 0, vertexColors: true });
     this.grainMaterial = new THREE.MeshStandardMaterial({ color: o.riceColor ?? 0xf3e2b0, roughness: 0.55, metalness: 0 });
     const wanted: [Body, boolean][] = [[Body.Pan, true], [Body.Plate, o.plate], [Body.Counter, o.counter]];
     for (const [body, on] of wanted) {

@@ -57,16 +57,39 @@ try {
   const app = join(scratch, 'app');
   mkdirSync(app);
   const examplePkg = JSON.parse(readFileSync(join(example, 'package.json'), 'utf8'));
+  const devDeps = JSON.parse(readFileSync(join(pkgDir, 'package.json'), 'utf8')).devDependencies;
   writeFileSync(join(app, 'package.json'), JSON.stringify({
     name: 'chahan-e2e-scratch',
     private: true,
     type: 'module',
     dependencies: { chahan: `file:${tarball}`, three: examplePkg.dependencies.three },
-    devDependencies: { vite: examplePkg.devDependencies.vite },
+    devDependencies: { vite: examplePkg.devDependencies.vite, typescript: devDeps.typescript, '@types/three': devDeps['@types/three'] },
   }, null, 1));
+  // A TypeScript user: the package's .d.ts files type a program, and catch a wrong type.
+  writeFileSync(join(app, 'check.ts'), [
+    "import { ChahanError, Simulation, tiltPose, type Volumes } from 'chahan';",
+    "import { RiceObject } from 'chahan/three';",
+    "import type { Object3D } from 'three';",
+    "const sim: Simulation = await Simulation.create({ lattice: 'ring:10', container: 'round-pan' });",
+    "const v: Volumes = sim.step(1 / 120, tiltPose(-0.5)).volumes();",
+    "const heights: Float64Array = sim.view('pan').height;",
+    "const rice: Object3D = new RiceObject(sim, { grains: true });",
+    "// @ts-expect-error: the time step is a number",
+    "sim.step('0.01');",
+    "// @ts-expect-error: no such body",
+    "sim.view('wok');",
+    "export const used = [v, heights, rice, ChahanError];",
+    '',
+  ].join('\n'));
+  writeFileSync(join(app, 'tsconfig.json'), JSON.stringify({
+    compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'bundler', strict: true, noEmit: true, lib: ['ES2022', 'DOM'], types: [] },
+    files: ['check.ts'],
+  }));
   for (const f of ['index.html', 'main.js', 'vite.config.js']) copyFileSync(join(example, f), join(app, f));
   run('npm', ['install', '--prefer-offline', '--no-audit', '--no-fund', '--loglevel=error'], app);
   assert(existsSync(join(app, 'node_modules', 'chahan', 'dist', 'chahan.wasm')), 'the installed package holds chahan.wasm');
+  run(join(app, 'node_modules', '.bin', 'tsc'), ['-p', 'tsconfig.json'], app);
+  log('tsc: the package\'s types check a TypeScript program (and refuse a string time step)');
 
   // 3. vite build: the wasm must be emitted as an asset of the bundle.
   run(join(app, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], app);
