@@ -168,8 +168,8 @@ export type WasmSource =
   | WebAssembly.Module
   | Promise<string | URL | ArrayBuffer | ArrayBufferView | Response | WebAssembly.Module>;
 
-/** A value for an error message: its type and, for short values, the value. */
-export function describe(v: unknown): string {
+/** A value for an error message: its type and, for short values, the value (`NaN`, `the string "abc"`, `an array of 3`). */
+export function describeValue(v: unknown): string {
   if (v === null) return 'null';
   if (v === undefined) return 'undefined';
   if (typeof v === 'number') return Number.isNaN(v) ? 'NaN' : `${v}`;
@@ -245,7 +245,7 @@ export class ChahanModule {
       instance = (await instantiateBytes(resolved as BufferSource, 'the given bytes')).instance;
     } else {
       throw new ChahanError(
-        `ChahanModule.load: the wasm source must be a URL, a URL string, an ArrayBuffer or typed array, a Response or a WebAssembly.Module; got ${describe(resolved)}`,
+        `ChahanModule.load: the wasm source must be a URL, a URL string, an ArrayBuffer or typed array, a Response or a WebAssembly.Module; got ${describeValue(resolved)}`,
         -1,
       );
     }

@@ -19,7 +19,7 @@ import {
   type Vec3,
   type Volumes,
   type WasmSource,
-  describe,
+  describeValue,
 } from './bridge.js';
 import { defaultWasmUrl } from './default-wasm.js';
 import { Recorder } from './recorder.js';
@@ -75,14 +75,14 @@ const PARAMS: Record<ParamName, Param> = { reposeAngleDeg: Param.ReposeAngleDeg,
 const TOOLS: Record<ToolName, 1 | 2> = { spatula: 1, ladle: 2 };
 
 /** Fails naming `what` unless `v` is a finite number. */
-export function finite(what: string, v: unknown): number {
-  if (typeof v !== 'number') throw new ChahanError(`${what} must be a number, got ${describe(v)}`, -1);
-  if (!Number.isFinite(v)) throw new ChahanError(`${what} must be finite, got ${describe(v)}`, -1);
+function finite(what: string, v: unknown): number {
+  if (typeof v !== 'number') throw new ChahanError(`${what} must be a number, got ${describeValue(v)}`, -1);
+  if (!Number.isFinite(v)) throw new ChahanError(`${what} must be finite, got ${describeValue(v)}`, -1);
   return v;
 }
 
 function vector(what: string, v: unknown, n: 3 | 4): number[] {
-  if (!Array.isArray(v) && !ArrayBuffer.isView(v)) throw new ChahanError(`${what} must be an array of ${n} numbers, got ${describe(v)}`, -1);
+  if (!Array.isArray(v) && !ArrayBuffer.isView(v)) throw new ChahanError(`${what} must be an array of ${n} numbers, got ${describeValue(v)}`, -1);
   const a = v as ArrayLike<unknown>;
   if (a.length !== n) throw new ChahanError(`${what} must have ${n} numbers, got ${a.length}`, -1);
   return Array.from({ length: n }, (_, i) => finite(`${what}[${i}]`, a[i]));
@@ -90,7 +90,7 @@ function vector(what: string, v: unknown, n: 3 | 4): number[] {
 
 /** A pose checked and copied: fails naming the bad component (`step: pose.q[3] must be finite, got NaN`). */
 export function toPose(what: string, v: unknown): Pose {
-  if (typeof v !== 'object' || v === null) throw new ChahanError(`${what} must be a pose { p: [x, y, z], q: [x, y, z, w] }, got ${describe(v)}`, -1);
+  if (typeof v !== 'object' || v === null) throw new ChahanError(`${what} must be a pose { p: [x, y, z], q: [x, y, z, w] }, got ${describeValue(v)}`, -1);
   const o = v as Record<string, unknown>;
   let p: number[];
   let q: number[];
@@ -103,7 +103,7 @@ export function toPose(what: string, v: unknown): Pose {
     p = ['x', 'y', 'z'].map((k) => finite(`${what}.position.${k}`, pos?.[k]));
     q = ['x', 'y', 'z', 'w'].map((k) => finite(`${what}.quaternion.${k}`, quat?.[k]));
   } else {
-    throw new ChahanError(`${what} must be a pose { p: [x, y, z], q: [x, y, z, w] } or have position and quaternion, got ${describe(v)}`, -1);
+    throw new ChahanError(`${what} must be a pose { p: [x, y, z], q: [x, y, z, w] } or have position and quaternion, got ${describeValue(v)}`, -1);
   }
   const norm = Math.hypot(q[0]!, q[1]!, q[2]!, q[3]!);
   if (!(norm > 1e-9)) throw new ChahanError(`${what}.q must be a rotation quaternion, got a zero quaternion`, -1);
@@ -113,18 +113,18 @@ export function toPose(what: string, v: unknown): Pose {
 function bodyCode(what: string, b: unknown): Body {
   if (typeof b === 'string' && b in BODIES) return BODIES[b as BodyName];
   if (b === Body.Pan || b === Body.Plate || b === Body.Counter) return b;
-  throw new ChahanError(`${what} must be 'pan', 'plate' or 'counter', got ${describe(b)}`, -1);
+  throw new ChahanError(`${what} must be 'pan', 'plate' or 'counter', got ${describeValue(b)}`, -1);
 }
 
 function containerCode(v: unknown): Container {
   const entry = Object.entries(CONTAINER_NAMES).find(([code, name]) => name === v || Number(code) === v);
-  if (!entry) throw new ChahanError(`options.container must be one of ${Object.values(CONTAINER_NAMES).map((n) => `'${n}'`).join(', ')}, got ${describe(v)}`, -1);
+  if (!entry) throw new ChahanError(`options.container must be one of ${Object.values(CONTAINER_NAMES).map((n) => `'${n}'`).join(', ')}, got ${describeValue(v)}`, -1);
   return Number(entry[0]) as Container;
 }
 
 function modelCode(v: unknown): Model {
   const m = MODELS.find((x) => x.name === v || x.code === v);
-  if (!m) throw new ChahanError(`options.model must be one of ${MODELS.map((x) => `'${x.name}'`).join(', ')}, got ${describe(v)}`, -1);
+  if (!m) throw new ChahanError(`options.model must be one of ${MODELS.map((x) => `'${x.name}'`).join(', ')}, got ${describeValue(v)}`, -1);
   return m.code;
 }
 
@@ -139,9 +139,9 @@ function latticeOf(v: unknown): { kind: LatticeKind; param: number } {
     kind = (v as { kind?: unknown }).kind;
     param = (v as { param?: unknown }).param;
   } else {
-    throw new ChahanError(`options.lattice must be 'ring:N', 'square:SPACING_M' or { kind, param }, got ${describe(v)}`, -1);
+    throw new ChahanError(`options.lattice must be 'ring:N', 'square:SPACING_M' or { kind, param }, got ${describeValue(v)}`, -1);
   }
-  if (kind !== 'ring' && kind !== 'square') throw new ChahanError(`options.lattice's kind must be 'ring' or 'square', got ${describe(kind)}`, -1);
+  if (kind !== 'ring' && kind !== 'square') throw new ChahanError(`options.lattice's kind must be 'ring' or 'square', got ${describeValue(kind)}`, -1);
   const n = finite(`options.lattice's ${kind === 'ring' ? 'ring count' : 'spacing'}`, param);
   if (kind === 'ring' && !(Number.isInteger(n) && n >= 1)) throw new ChahanError(`options.lattice's ring count must be a whole number >= 1, got ${n}`, -1);
   if (kind === 'square' && !(n > 0)) throw new ChahanError(`options.lattice's spacing must be > 0 m, got ${n}`, -1);
@@ -189,7 +189,7 @@ export class Simulation {
 
   /** Loads chahan.wasm (see SimulationOptions.wasm) and creates the simulation. */
   static async create(options: SimulationOptions = {}): Promise<Simulation> {
-    if (typeof options !== 'object' || options === null) throw new ChahanError(`Simulation.create: options must be an object, got ${describe(options)}`, -1);
+    if (typeof options !== 'object' || options === null) throw new ChahanError(`Simulation.create: options must be an object, got ${describeValue(options)}`, -1);
     const module = options.wasm instanceof ChahanModule ? options.wasm : await loadChahan(options.wasm);
     return new Simulation(module, options);
   }
@@ -199,7 +199,7 @@ export class Simulation {
     readonly module: ChahanModule,
     options: SimulationOptions = {},
   ) {
-    if (!(module instanceof ChahanModule)) throw new ChahanError(`new Simulation: module must be a ChahanModule (from loadChahan()), got ${describe(module)}`, -1);
+    if (!(module instanceof ChahanModule)) throw new ChahanError(`new Simulation: module must be a ChahanModule (from loadChahan()), got ${describeValue(module)}`, -1);
     const lattice = latticeOf(options.lattice ?? 'ring:16');
     const config = {
       container: containerCode(options.container ?? Container.RoundPan),
@@ -296,13 +296,13 @@ export class Simulation {
   }
 
   setParam(name: ParamName, value: number): this {
-    if (!(typeof name === 'string' && name in PARAMS)) throw new ChahanError(`setParam: name must be one of ${Object.keys(PARAMS).join(', ')}, got ${describe(name)}`, -1);
+    if (!(typeof name === 'string' && name in PARAMS)) throw new ChahanError(`setParam: name must be one of ${Object.keys(PARAMS).join(', ')}, got ${describeValue(name)}`, -1);
     this.raw.setParam(PARAMS[name], finite(`setParam: ${name}`, value));
     return this;
   }
 
   getParam(name: ParamName): number {
-    if (!(typeof name === 'string' && name in PARAMS)) throw new ChahanError(`getParam: name must be one of ${Object.keys(PARAMS).join(', ')}, got ${describe(name)}`, -1);
+    if (!(typeof name === 'string' && name in PARAMS)) throw new ChahanError(`getParam: name must be one of ${Object.keys(PARAMS).join(', ')}, got ${describeValue(name)}`, -1);
     return this.raw.getParam(PARAMS[name]);
   }
 
@@ -335,7 +335,7 @@ export class Simulation {
 
   /** Takes up a spatula or a ladle at `pose` (world), or puts the tool down with null. */
   setTool(tool: ToolName | null, pose?: PoseLike): this {
-    if (tool !== null && !(typeof tool === 'string' && tool in TOOLS)) throw new ChahanError(`setTool: tool must be 'spatula', 'ladle' or null, got ${describe(tool)}`, -1);
+    if (tool !== null && !(typeof tool === 'string' && tool in TOOLS)) throw new ChahanError(`setTool: tool must be 'spatula', 'ladle' or null, got ${describeValue(tool)}`, -1);
     const p = tool === null ? (pose === undefined ? this.pose : toPose('setTool: pose', pose)) : toPose('setTool: pose', pose);
     this.raw.setTool(tool === null ? 0 : TOOLS[tool], p);
     return this;
@@ -362,7 +362,7 @@ export class Simulation {
    * a point's pan-local x, z (m) and index. Returns the field.
    */
   addField(values: ArrayLike<number> | ((x: number, z: number, i: number) => number), name = `field ${this.fields.length}`, kind: Field['kind'] = 'field'): Field {
-    if (typeof name !== 'string') throw new ChahanError(`addField: name must be a string, got ${describe(name)}`, -1);
+    if (typeof name !== 'string') throw new ChahanError(`addField: name must be a string, got ${describeValue(name)}`, -1);
     if (this.fields.some((f) => f.name === name)) throw new ChahanError(`addField: a field named ${JSON.stringify(name)} exists already`, -1);
     const frame = this.raw.body(Body.Pan);
     const n = frame.count;
@@ -371,7 +371,7 @@ export class Simulation {
       for (let i = 0; i < n; i++) out[i] = finite(`addField: values(x, z, ${i})`, values(frame.latticeXZ[2 * i]!, frame.latticeXZ[2 * i + 1]!, i));
     } else {
       if (typeof values !== 'object' || values === null || typeof (values as ArrayLike<number>).length !== 'number') {
-        throw new ChahanError(`addField: values must be an array of ${n} numbers (one per pan point) or a function (x, z, i) => number, got ${describe(values)}`, -1);
+        throw new ChahanError(`addField: values must be an array of ${n} numbers (one per pan point) or a function (x, z, i) => number, got ${describeValue(values)}`, -1);
       }
       if (values.length !== n) throw new ChahanError(`addField: values must have one number per pan point (${n}), got ${values.length}`, -1);
       for (let i = 0; i < n; i++) out[i] = finite(`addField: values[${i}]`, values[i]);
@@ -388,7 +388,7 @@ export class Simulation {
    * densities), this is where they will be.
    */
   addIngredient(name: string, share: number | ArrayLike<number> | ((x: number, z: number, i: number) => number)): Field {
-    if (typeof name !== 'string' || name === '') throw new ChahanError(`addIngredient: name must be a non-empty string, got ${describe(name)}`, -1);
+    if (typeof name !== 'string' || name === '') throw new ChahanError(`addIngredient: name must be a non-empty string, got ${describeValue(name)}`, -1);
     const values = typeof share === 'number' ? (finite(`addIngredient: share`, share), () => share) : share;
     return this.addField(values, name, 'ingredient');
   }
@@ -421,7 +421,7 @@ export class Simulation {
       return named.index;
     }
     const n = this.raw.fieldCount();
-    if (typeof f !== 'number' || !Number.isInteger(f) || f < 0 || f >= n) throw new ChahanError(`${what}: field must be a Field, a name or an index in 0..${n - 1}, got ${describe(f)}`, -1);
+    if (typeof f !== 'number' || !Number.isInteger(f) || f < 0 || f >= n) throw new ChahanError(`${what}: field must be a Field, a name or an index in 0..${n - 1}, got ${describeValue(f)}`, -1);
     return f;
   }
 
@@ -448,7 +448,7 @@ export class Simulation {
 
   /** Records every following step's pose (until stopRecording). */
   startRecording(description = `Recorded with the chahan npm package on ${new Date().toISOString()}.`): this {
-    if (typeof description !== 'string') throw new ChahanError(`startRecording: description must be a string, got ${describe(description)}`, -1);
+    if (typeof description !== 'string') throw new ChahanError(`startRecording: description must be a string, got ${describeValue(description)}`, -1);
     this.recorder = new Recorder(this.module, this.raw.sceneJson(this.hz), description);
     return this;
   }
@@ -467,13 +467,13 @@ export class Simulation {
 
   /** Reads a recording with the model's parser (plain data); throws RecordingParseError naming the line. */
   parseRecording(text: string): Recording {
-    if (typeof text !== 'string') throw new ChahanError(`parseRecording: text must be the recording's JSON Lines as a string, got ${describe(text)}`, -1);
+    if (typeof text !== 'string') throw new ChahanError(`parseRecording: text must be the recording's JSON Lines as a string, got ${describeValue(text)}`, -1);
     return this.module.parseRecording(text);
   }
 
   /** Opens a recording for frame-by-frame replay (poseAt, toolPoseAt, stepCount); free() it after. */
   openRecording(text: string): ModelRecording {
-    if (typeof text !== 'string') throw new ChahanError(`openRecording: text must be the recording's JSON Lines as a string, got ${describe(text)}`, -1);
+    if (typeof text !== 'string') throw new ChahanError(`openRecording: text must be the recording's JSON Lines as a string, got ${describeValue(text)}`, -1);
     return this.module.openRecording(text);
   }
 
