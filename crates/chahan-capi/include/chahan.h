@@ -102,6 +102,28 @@ int32_t chahan_sim_add_field(ChahanSim *sim, const double *values, uint32_t len)
 uint32_t chahan_sim_field_count(const ChahanSim *sim);
 double chahan_sim_field_total(const ChahanSim *sim, uint32_t field);
 const double *chahan_sim_field_content(const ChahanSim *sim, uint32_t body, uint32_t field);
+
+/* Ingredients (issue 18). A kind is an index into the presets: 0 rice, 1 egg, 2 scallion,
+ * 3 ham (kind_count of them), each with a drawn colour (0xRRGGBB), piece size (m) and shape
+ * (0 grain, 1 bits, 2 ring, 3 cube). lay_ingredient lays volume_m3 on top of the pan's rice
+ * over the disc of radius_m around pan-frame (x, z), before the first step; add_ingredient
+ * pours it in as free-fall particles. Both return CHAHAN_OK or an error (nothing changed).
+ * ingredient_field is the field carrying it (-1 if never added); ingredient_lacey its Lacey
+ * index over body 0 (pan) or 1 (plate), NaN where undefined; ingredient_volume its m^3 on a
+ * body, or with body 3 everywhere. ep_kinds, ff_kinds and air_kinds give the kind each drawn
+ * particle is drawn as (1 byte each, in the order of the particle buffers). */
+uint32_t chahan_ingredient_kind_count(void);
+uint32_t chahan_ingredient_colour_rgb(uint32_t kind);
+double chahan_ingredient_size_m(uint32_t kind);
+uint32_t chahan_ingredient_shape(uint32_t kind);
+int32_t chahan_sim_lay_ingredient(ChahanSim *sim, uint32_t kind, double volume_m3, double x_m, double z_m, double radius_m);
+int32_t chahan_sim_add_ingredient(ChahanSim *sim, uint32_t kind, double volume_m3, double x_m, double z_m, double radius_m);
+int32_t chahan_sim_ingredient_field(const ChahanSim *sim, uint32_t kind);
+double chahan_sim_ingredient_lacey(const ChahanSim *sim, uint32_t kind, uint32_t body);
+double chahan_sim_ingredient_volume(const ChahanSim *sim, uint32_t kind, uint32_t body);
+const uint8_t *chahan_sim_ep_kinds(const ChahanSim *sim, uint32_t body);
+const uint8_t *chahan_sim_ff_kinds(const ChahanSim *sim);
+const uint8_t *chahan_sim_air_kinds(const ChahanSim *sim);
 uint32_t chahan_sim_triangle_count(const ChahanSim *sim, uint32_t body);
 const uint32_t *chahan_sim_triangles(const ChahanSim *sim, uint32_t body);    /* 3 indices per triangle */
 double chahan_sim_spacing_m(const ChahanSim *sim, uint32_t body);             /* H_m, m */

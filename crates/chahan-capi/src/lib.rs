@@ -530,6 +530,210 @@ pub unsafe extern "C" fn chahan_sim_field_content(
         .map_or(std::ptr::null(), |c| c.as_ptr())
 }
 
+// ---- Ingredients (issue 18): kinds are `chahan::PRESETS`' indices (0 rice, 1 egg, …) ----
+
+/// Number of ingredient kinds (presets), rice (kind 0) included.
+#[no_mangle]
+pub extern "C" fn chahan_ingredient_kind_count() -> u32 {
+    chahan::PRESETS.len() as u32
+}
+/// A kind's drawn colour as 0xRRGGBB (sRGB bytes); 0xFFFFFFFF for an unknown kind.
+#[no_mangle]
+pub extern "C" fn chahan_ingredient_colour_rgb(kind: u32) -> u32 {
+    chahan::PRESETS.get(kind as usize).map_or(u32::MAX, |p| {
+        let [r, g, b] = p.colour_rgb;
+        (r as u32) << 16 | (g as u32) << 8 | b as u32
+    })
+}
+/// A kind's piece size as drawn, m; NaN for an unknown kind.
+#[no_mangle]
+pub extern "C" fn chahan_ingredient_size_m(kind: u32) -> f64 {
+    chahan::PRESETS
+        .get(kind as usize)
+        .map_or(f64::NAN, |p| p.grain_size_m)
+}
+/// A kind's shape (0 grain, 1 irregular bits, 2 ring, 3 cube); u32::MAX for an unknown kind.
+#[no_mangle]
+pub extern "C" fn chahan_ingredient_shape(kind: u32) -> u32 {
+    chahan::PRESETS
+        .get(kind as usize)
+        .map_or(u32::MAX, |p| match p.shape {
+            chahan::GrainShape::Grain => 0,
+            chahan::GrainShape::Bits => 1,
+            chahan::GrainShape::Ring => 2,
+            chahan::GrainShape::Cube => 3,
+        })
+}
+
+fn kind_name(kind: u32) -> Result<&'static str, String> {
+    chahan::PRESETS
+        .get(kind as usize)
+        .map(|p| p.name)
+        .ok_or_else(|| {
+            format!(
+                "unknown ingredient kind {kind} (0..{})",
+                chahan::PRESETS.len()
+            )
+        })
+}
+
+/// Lays `volume_m3` of ingredient `kind` on top of the pan's rice over the disc of `radius_m`
+/// around pan-frame (x, z) (before the first step). `OK`, or `E_INVALID_ARGUMENT` with the
+/// reason (nothing changed), or `E_NULL`.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_lay_ingredient(
+    sim: *mut Handle,
+    kind: u32,
+    volume_m3: f64,
+    x_m: f64,
+    z_m: f64,
+    radius_m: f64,
+) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    let result = kind_name(kind).and_then(|name| {
+        h.sim
+            .lay_ingredient(name, volume_m3, [x_m, z_m], radius_m)
+            .map_err(|e| e.to_string())
+    });
+    h.report(result)
+}
+/// Pours `volume_m3` of ingredient `kind` into the pan as free-fall particles over the disc
+/// (`Simulation::add_ingredient`). `OK`, `E_INVALID_ARGUMENT` (nothing changed) or `E_NULL`.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_add_ingredient(
+    sim: *mut Handle,
+    kind: u32,
+    volume_m3: f64,
+    x_m: f64,
+    z_m: f64,
+    radius_m: f64,
+) -> i32 {
+    let Some(h) = handle_mut(sim) else {
+        return E_NULL;
+    };
+    let result = kind_name(kind).and_then(|name| {
+        h.sim
+            .add_ingredient(name, volume_m3, [x_m, z_m], radius_m)
+            .map_err(|e| e.to_string())
+    });
+    h.report(result)
+}
+/// The field carrying ingredient `kind` (for `chahan_sim_field_content`), or -1 if it was
+/// never added.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ingredient_field(sim: *const Handle, kind: u32) -> i32 {
+    let Some(h) = handle(sim) else {
+        return E_NULL;
+    };
+    let name = chahan::PRESETS.get(kind as usize).map(|p| p.name);
+    h.sim
+        .ingredients()
+        .iter()
+        .find(|g| Some(g.preset.name) == name)
+        .map_or(-1, |g| g.field as i32)
+}
+/// Ingredient `kind`'s Lacey index over a body's rice (0 pan, 1 plate); NaN where undefined
+/// (not added, no rice, none of it there) or for an unknown body.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ingredient_lacey(
+    sim: *const Handle,
+    kind: u32,
+    body: u32,
+) -> f64 {
+    let Some(h) = handle(sim) else {
+        return f64::NAN;
+    };
+    let field = chahan_sim_ingredient_field(sim, kind);
+    match (field, h.heap(body)) {
+        (f, Some(heap)) if f >= 0 => chahan::lacey_index(heap, f as usize).unwrap_or(f64::NAN),
+        _ => f64::NAN,
+    }
+}
+/// Ingredient `kind`'s volume on a body (0 pan, 1 plate, 2 counter; heightfield and carry) or
+/// everywhere (3: bodies, tool and air), m³; 0 if never added, NaN for an unknown body.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_ingredient_volume(
+    sim: *const Handle,
+    kind: u32,
+    body: u32,
+) -> f64 {
+    let Some(h) = handle(sim) else {
+        return f64::NAN;
+    };
+    let field = chahan_sim_ingredient_field(sim, kind);
+    if body == 3 {
+        return if field >= 0 {
+            h.sim.field_total(field as usize)
+        } else {
+            0.0
+        };
+    }
+    match h.heap(body) {
+        Some(heap) if field >= 0 => heap.fields.totals(heap.lattice.cell_area_m2)[field as usize],
+        Some(_) => 0.0,
+        None => f64::NAN,
+    }
+}
+body_getter!(
+    /// The kind each existence-probability particle is drawn as (1 byte per particle).
+    chahan_sim_ep_kinds -> *const u8, std::ptr::null(), heap |heap| heap.ep_kind.as_ptr());
+sim_getter!(
+    /// The kind each free-fall particle is drawn as (1 byte per particle of `ff_particles`).
+    chahan_sim_ff_kinds -> *const u8, std::ptr::null(), |h| h.sim.free_fall().render_kind.as_ptr());
+sim_getter!(
+    /// The kind each airborne grain is drawn as (1 byte per grain of `air_particles`).
+    chahan_sim_air_kinds -> *const u8, std::ptr::null(), |h| h.sim.airborne().render_kind.as_ptr());
+
+#[cfg(test)]
+mod ingredient_abi_tests {
+    use super::*;
+
+    /// Egg laid through the ABI is found, conserved and drawn; bad input is refused by name.
+    #[test]
+    fn an_ingredient_laid_through_the_abi_is_booked_and_drawn() {
+        let sim = chahan_sim_new(0, 0, 10.0, 0, 1, 0.0008);
+        unsafe {
+            assert_eq!(chahan_ingredient_kind_count(), 4);
+            assert_eq!(chahan_ingredient_colour_rgb(1), 0xf2c230);
+            assert_eq!(chahan_ingredient_colour_rgb(9), u32::MAX);
+            assert_eq!(chahan_sim_ingredient_field(sim, 1), -1);
+            assert_eq!(
+                chahan_sim_lay_ingredient(sim, 1, 5e-5, -0.05, 0.0, 0.06),
+                OK
+            );
+            assert_eq!(chahan_sim_ingredient_field(sim, 1), 0);
+            let v = chahan_sim_ingredient_volume(sim, 1, 3);
+            assert!((v / 5e-5 - 1.0).abs() < 1e-12, "{v}");
+            assert!((chahan_sim_volumes(sim).read() / 8.5e-4 - 1.0).abs() < 1e-12);
+            let m = chahan_sim_ingredient_lacey(sim, 1, 0);
+            assert!(m > 0.0 && m < 1.0, "{m}");
+            assert!(chahan_sim_ingredient_lacey(sim, 1, 1).is_nan());
+            let n = chahan_sim_ep_count(sim, 0) as usize;
+            let kinds = std::slice::from_raw_parts(chahan_sim_ep_kinds(sim, 0), n);
+            assert!(kinds.iter().all(|&k| k <= 1));
+            assert_eq!(
+                chahan_sim_add_ingredient(sim, 7, 1e-5, 0.0, 0.0, 0.03),
+                E_INVALID_ARGUMENT
+            );
+            let err = std::str::from_utf8(std::slice::from_raw_parts(
+                chahan_sim_last_error(sim),
+                chahan_sim_last_error_len(sim) as usize,
+            ))
+            .unwrap();
+            assert!(err.contains("unknown ingredient kind 7"), "{err}");
+            assert_eq!(
+                chahan_sim_add_ingredient(sim, 2, -1.0, 0.0, 0.0, 0.03),
+                E_INVALID_ARGUMENT
+            );
+            assert_eq!(chahan_sim_add_ingredient(sim, 2, 1e-5, 0.0, 0.0, 0.03), OK);
+            assert!(chahan_sim_ff_count(sim) > 0);
+            chahan_sim_free(sim);
+        }
+    }
+}
+
 #[cfg(test)]
 mod field_abi_tests {
     use super::*;

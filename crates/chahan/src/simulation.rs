@@ -14,7 +14,7 @@ use crate::flow::repose_collapse;
 use crate::heightfield::container::{Container, ContainerError};
 use crate::heightfield::heap::{Content, Fields, Heap};
 use crate::heightfield::lattice::{Lattice, LatticeError, LatticeSpec};
-use crate::mixing::ingredient::{preset, Addition, Ingredient};
+use crate::mixing::ingredient::{preset, Addition, Ingredient, PRESETS};
 use crate::mixing::lacey::lacey_index;
 use crate::motion::kinematics::{FloorHistory, Kinematics, PanMotion};
 use crate::motion::pose::PanPose;
@@ -1012,6 +1012,7 @@ impl Simulation {
             if t.heap.fields.count() != count {
                 t.heap.fields = Fields::empty(count, t.heap.lattice.len());
             }
+            t.heap.fields.kinds.clone_from(&self.pan.fields.kinds);
         }
     }
 }
@@ -1057,6 +1058,13 @@ impl Simulation {
         }
         let zeros = vec![0.0; self.pan.lattice.len()];
         let field = self.add_field(&zeros)?;
+        let kind = PRESETS.iter().position(|p| p.name == name).unwrap_or(0) as u8;
+        for heap in [&mut self.pan, &mut self.plate, &mut self.counter] {
+            heap.fields.kinds.push((field, kind));
+        }
+        if let Some(t) = self.tool.as_mut() {
+            t.heap.fields.kinds.clone_from(&self.pan.fields.kinds);
+        }
         self.ingredients.push(Ingredient {
             preset,
             field,

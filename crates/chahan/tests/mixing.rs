@@ -185,3 +185,52 @@ fn a_scene_carries_its_ingredients_and_names_a_bad_one() {
     );
     assert!(IngredientSpec::parse("egg:5e-5:0:0").is_err());
 }
+
+/// The grains drawn take their kind by chance in proportion to the share of the rice they
+/// stand for (the upper layer where the column has one): over 40 seeds of two seconds of a
+/// shake with egg laid over the whole serving, the egg grains drawn at the end number the sum
+/// of those shares within four standard deviations of the binomial count.
+#[test]
+fn drawn_grains_take_their_kind_from_the_share_they_stand_for() {
+    let rec = shipped()
+        .into_iter()
+        .find(|(n, _)| n == "shake.jsonl")
+        .unwrap()
+        .1;
+    let (mut expected, mut variance, mut seen, mut drawn) = (0.0, 0.0, 0.0, 0usize);
+    for seed in 1..=40 {
+        let mut config = SimConfig::default();
+        rec.scene.as_ref().unwrap().apply(&mut config);
+        config.seed = seed;
+        let mut sim = Simulation::new(config).unwrap();
+        let r = sim.pan().container.inradius_m();
+        sim.lay_ingredient("egg", 1.5e-4, [0.0, 0.0], r).unwrap();
+        let short = Recording::from_fn("shake, 2 s", 120.0, 2.0, |t| rec.pose_at(t + 1.0));
+        replay::replay(&mut sim, &short, 120.0, |_, _| {}).unwrap();
+        let pan = sim.pan();
+        let l = &pan.lattice;
+        for (p, &kind) in pan.ep_particles.chunks(4).zip(&pan.ep_kind) {
+            let i = (0..l.len())
+                .find(|&i| l.x[i] as f32 == p[0] && l.z[i] as f32 == p[2])
+                .expect("a particle stands on a lattice point");
+            let h = pan.height_m[i];
+            let upper = h - h.min(chahan::FLOOR_LAYER_M);
+            let c = &pan.fields;
+            let share = if upper > 0.0 {
+                (c.content_m[0][i] - c.floor_m[0][i]) / upper
+            } else {
+                c.content_m[0][i] / h
+            };
+            expected += share;
+            variance += share * (1.0 - share);
+            seen += f64::from(kind == 1);
+            drawn += 1;
+        }
+    }
+    assert!(drawn > 1000, "{drawn} grains drawn");
+    let z = (seen - expected) / variance.sqrt();
+    assert!(
+        z.abs() < 4.0,
+        "{seen} egg grains drawn, {expected:.1} expected (z = {z:.2})"
+    );
+}

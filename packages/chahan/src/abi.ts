@@ -97,6 +97,18 @@ export interface ChahanExports {
   chahan_sim_field_count(sim: Ptr): number;
   chahan_sim_field_total(sim: Ptr, field: number): number;
   chahan_sim_field_content(sim: Ptr, body: number, field: number): Ptr;
+  chahan_ingredient_kind_count(): number;
+  chahan_ingredient_colour_rgb(kind: number): number;
+  chahan_ingredient_size_m(kind: number): number;
+  chahan_ingredient_shape(kind: number): number;
+  chahan_sim_lay_ingredient(sim: Ptr, kind: number, volumeM3: number, x: number, z: number, radius: number): number;
+  chahan_sim_add_ingredient(sim: Ptr, kind: number, volumeM3: number, x: number, z: number, radius: number): number;
+  chahan_sim_ingredient_field(sim: Ptr, kind: number): number;
+  chahan_sim_ingredient_lacey(sim: Ptr, kind: number, body: number): number;
+  chahan_sim_ingredient_volume(sim: Ptr, kind: number, body: number): number;
+  chahan_sim_ep_kinds(sim: Ptr, body: number): Ptr;
+  chahan_sim_ff_kinds(sim: Ptr): Ptr;
+  chahan_sim_air_kinds(sim: Ptr): Ptr;
   chahan_sim_write_scene(sim: Ptr, hz: number): number;
   chahan_sim_scene_json(sim: Ptr): Ptr;
   chahan_sim_scene_json_len(sim: Ptr): number;
@@ -239,6 +251,18 @@ export const REQUIRED_EXPORTS = [
   'chahan_sim_field_count',
   'chahan_sim_field_total',
   'chahan_sim_field_content',
+  'chahan_ingredient_kind_count',
+  'chahan_ingredient_colour_rgb',
+  'chahan_ingredient_size_m',
+  'chahan_ingredient_shape',
+  'chahan_sim_lay_ingredient',
+  'chahan_sim_add_ingredient',
+  'chahan_sim_ingredient_field',
+  'chahan_sim_ingredient_lacey',
+  'chahan_sim_ingredient_volume',
+  'chahan_sim_ep_kinds',
+  'chahan_sim_ff_kinds',
+  'chahan_sim_air_kinds',
   'chahan_sim_write_scene',
   'chahan_sim_scene_json',
   'chahan_sim_scene_json_len',

@@ -15,7 +15,11 @@
 
 pub use crate::base::params::REFERENCE_FRAME_S;
 use crate::base::rng;
-use crate::heightfield::heap::{Heap, UNDECIDED};
+use crate::heightfield::heap::{floor_depth_m, pick_kind, Heap, UNDECIDED};
+
+/// Random stream of the particles' kinds (apart from the draw's own decisions, so that kinds
+/// change no decision).
+const KIND_STREAM: u64 = 0x6b69_6e64_0000_0000;
 
 /// Settings of one draw.
 #[derive(Clone, Copy, Debug)]
@@ -33,6 +37,7 @@ pub fn draw(heap: &mut Heap, settings: &DrawSettings) {
     let h_m = heap.lattice.spacing_m;
     let rate = REFERENCE_FRAME_S / settings.dt_s;
     heap.ep_particles.clear();
+    heap.ep_kind.clear();
     let n = heap.lattice.len();
     for i in 0..n {
         let f = heap.height_m[i];
@@ -70,8 +75,35 @@ pub fn draw(heap: &mut Heap, settings: &DrawSettings) {
                 heap.lattice.z[i] as f32,
                 h_m as f32,
             ]);
+            heap.ep_kind.push(kind_at(heap, i, settings));
         }
     }
+}
+
+/// The kind of point `i`'s particle: by chance in proportion to the shares of the upper layer
+/// it is the top of (the whole column where there is no upper layer), with the point's own
+/// fixed draw.
+fn kind_at(heap: &Heap, i: usize, settings: &DrawSettings) -> u8 {
+    let fields = &heap.fields;
+    if fields.kinds.is_empty() {
+        return 0;
+    }
+    let f = heap.height_m[i];
+    let upper = f - floor_depth_m(f);
+    let share = |k: usize| {
+        if upper > 0.0 {
+            (fields.content_m[k][i] - fields.floor_m[k][i]) / upper
+        } else if f > 0.0 {
+            fields.content_m[k][i] / f
+        } else {
+            0.0
+        }
+    };
+    // One draw per point and body for the whole run (the low bits of the stream are the
+    // body's): a point keeps its kind while its shares stay on the same side of it, so rice
+    // at rest does not flicker between kinds.
+    let u = rng::uniform(settings.seed, (settings.stream & 3) ^ KIND_STREAM, i as u64);
+    pick_kind(&fields.kinds, share, u)
 }
 
 /// `x.min(1.0)` for the finite, non-negative ratio of 3.1: a compare, which WebAssembly runs
@@ -88,6 +120,7 @@ fn at_most_one(x: f64) -> f64 {
 /// The old model's drawing: the mesh at the full height and no particles.
 pub fn draw_mesh_only(heap: &mut Heap) {
     heap.ep_particles.clear();
+    heap.ep_kind.clear();
     for i in 0..heap.lattice.len() {
         heap.mesh_height_m[i] = heap.height_m[i] as f32;
     }

@@ -56,9 +56,26 @@ pub struct Fields {
     /// `carry_m3[f][i]`: field `f` in the rice waiting at point `i`'s spill boundary
     /// (`Heap::spill_carry_m3`), unit × m³.
     pub carry_m3: Vec<Vec<f64>>,
+    /// The fields that are ingredients' shares, each with the kind its grains are drawn as
+    /// (`mixing::ingredient::PRESETS`' index; 0 is rice): (field, kind).
+    pub kinds: Vec<(usize, u8)>,
     /// Scratch of a Jacobi pass ([`Fields::apply_pass`]): what leaves each point (unit × m per
     /// field), what reaches it, and the heights that leave and arrive (m).
     pass: PassScratch,
+}
+
+/// The kind a grain is drawn as, by chance in proportion to the shares (`share(field)` for each
+/// of `kinds`), with `u` uniform in [0, 1): the rice (0) takes what the ingredients leave.
+#[inline]
+pub fn pick_kind(kinds: &[(usize, u8)], share: impl Fn(usize) -> f64, u: f64) -> u8 {
+    let mut sum = 0.0;
+    for &(f, kind) in kinds {
+        sum += share(f);
+        if u < sum {
+            return kind;
+        }
+    }
+    0
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -326,6 +343,7 @@ impl Fields {
             content_m: vec![vec![0.0; n]; count],
             floor_m: vec![vec![0.0; n]; count],
             carry_m3: vec![vec![0.0; n]; count],
+            kinds: Vec::new(),
             pass: PassScratch::default(),
         }
     }
@@ -453,6 +471,9 @@ pub struct Heap {
     pub mesh_height_m: Vec<f32>,
     /// Existence-probability particles: x, y, z (body-local, m), diameter (m) each.
     pub ep_particles: Vec<f32>,
+    /// The kind each existence-probability particle is drawn as (0 rice, else the ingredient
+    /// preset's index), by chance in proportion to the shares of the rice it stands for.
+    pub ep_kind: Vec<u8>,
     /// Rice waiting to become free-fall particles at each point, m³ (3.11's fraction carried over).
     pub spill_carry_m3: Vec<f64>,
     /// Conserved fields riding on the rice (ingredients, heat), moved with it by every stage.
@@ -477,6 +498,7 @@ impl Heap {
             drawn: vec![UNDECIDED; n],
             mesh_height_m: vec![0.0; n],
             ep_particles: Vec::with_capacity(4 * n),
+            ep_kind: Vec::with_capacity(n),
             spill_carry_m3: vec![0.0; n],
             fields: Fields::default(),
             disturbed: true,

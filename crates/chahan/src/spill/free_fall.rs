@@ -118,6 +118,9 @@ pub struct FreeFall {
     rim_target_for: Option<(usize, f64, u64, u64)>,
     /// x, y, z (world, m) and diameter (m) per particle.
     pub render: Vec<f32>,
+    /// The kind each particle of `render` is drawn as (0 rice, else an ingredient preset's
+    /// index): by chance in proportion to its shares, fixed for the particle's flight.
+    pub render_kind: Vec<u8>,
     /// Where the particles emitted in the last step leave over the rim: (x, z) on the rim, pan
     /// frame, m, and the volume, m³ (for `replay::RimSpread`).
     pub crossings: Vec<[f64; 3]>,
@@ -548,6 +551,8 @@ impl FreeFall {
         }
         self.into_pan = into_pan;
         self.render.clear();
+        self.render_kind.clear();
+        let kinds = &bodies.pan.fields.kinds;
         for p in &self.particles {
             self.render.extend_from_slice(&[
                 p.position_m.x as f32,
@@ -555,6 +560,7 @@ impl FreeFall {
                 p.position_m.z as f32,
                 p.diameter_m as f32,
             ]);
+            self.render_kind.push(particle_kind(p, kinds));
         }
         landed
     }
@@ -563,3 +569,24 @@ impl FreeFall {
 #[cfg(test)]
 #[path = "free_fall_tests.rs"]
 mod free_fall_tests;
+
+/// The kind a free-fall particle is drawn as: by chance in proportion to its shares, the draw
+/// fixed by its volume and content so it keeps its kind through its flight.
+pub fn particle_kind(p: &Particle, kinds: &[(usize, u8)]) -> u8 {
+    if kinds.is_empty() || p.volume_m3 <= 0.0 {
+        return 0;
+    }
+    let u = parcel_draw(p.volume_m3, &p.content);
+    crate::heightfield::heap::pick_kind(kinds, |f| p.content[f] / p.volume_m3, u)
+}
+
+/// A uniform draw in [0, 1) fixed by a parcel's volume and content (they do not change in
+/// flight), so a parcel keeps the kind it is drawn as from frame to frame.
+#[inline]
+pub fn parcel_draw(volume_m3: f64, content: &Content) -> f64 {
+    let mut h = volume_m3.to_bits();
+    for c in content {
+        h = crate::base::rng::mix64(h ^ c.to_bits());
+    }
+    crate::base::rng::uniform(h, 0x6b69_6e64, 0)
+}

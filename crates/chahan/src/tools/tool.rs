@@ -445,6 +445,12 @@ impl Tool {
                     p.position_m.z as f32,
                     p.diameter_m as f32,
                 ]);
+                b.free_fall
+                    .render_kind
+                    .push(crate::spill::free_fall::particle_kind(
+                        p,
+                        &b.pan.fields.kinds,
+                    ));
             }
         }
         // Rice that landed in the tool this step is pushed out of it.

@@ -22,7 +22,7 @@
 
 use crate::base::math::{Quat, Vec3};
 use crate::base::rng;
-use crate::heightfield::heap::{floor_depth_m, Content, Heap, LayeredContent};
+use crate::heightfield::heap::{floor_depth_m, pick_kind, Content, Heap, LayeredContent};
 use crate::motion::pose::PanPose;
 use crate::spill::free_fall::{FreeFall, Particle, Phase};
 
@@ -160,6 +160,9 @@ pub struct Airborne {
     pub landings: Vec<Landing>,
     /// Drawn grains: x, y, z (world, m) and diameter (m) each.
     pub render: Vec<f32>,
+    /// The kind each grain of `render` is drawn as (0 rice, else an ingredient preset's
+    /// index), by chance in proportion to its column's shares.
+    pub render_kind: Vec<u8>,
     /// Latest landing time at each pan lattice point, s (−∞ where none; empty until the first
     /// landing): the take-off stage judges a point's rice only from the samples after it.
     pub arrived_s: Vec<f64>,
@@ -287,6 +290,7 @@ impl Airborne {
         let spacing_m = pan.lattice.spacing_m;
         let k_s = pan.container.wall_height_m();
         self.render.clear();
+        self.render_kind.clear();
         let d = spacing_m * GRAIN_DIAMETER_FRACTION;
         for c in &self.columns {
             let n = ((c.height_m / d).ceil() as usize).clamp(1, MAX_GRAINS_PER_COLUMN);
@@ -327,6 +331,13 @@ impl Airborne {
                 }
                 self.render
                     .extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32, d as f32]);
+                let kinds = &pan.fields.kinds;
+                self.render_kind.push(if kinds.is_empty() {
+                    0
+                } else {
+                    let u = rng::uniform(seed, 0x41_49_54, key);
+                    pick_kind(kinds, |f| c.content[f] / c.volume_m3, u)
+                });
             }
         }
     }
