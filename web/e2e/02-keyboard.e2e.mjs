@@ -6,10 +6,17 @@ export const name = 'keyboard tilting spills rice out of the pan onto the plate'
 export async function run(ctx) {
   const { page, errors } = await openApp(ctx);
   // Bring the pan over the plate's edge and up (L: move +x, Q: lift), then tilt toward the
-  // plate (→). The keyboard integrates held time, so these are target changes, not poses.
+  // plate (Shift+→: the fast tilt, not eased near the slide onset; e2e/16-beginner-pour holds
+  // the eased →). The keyboard integrates held time, so these are target changes, not poses.
   await holdKey(page, 'KeyL', 450);
   await holdKey(page, 'KeyQ', 400);
-  await holdKey(page, 'ArrowRight', 1300);
+  // Held until the target tilt passes 1.3 rad (≈ 1.2 s at the fast rate; longer where the
+  // machine simulates slower than real time, as under load: a fixed 1.3 s hold then fell short).
+  await page.keyboard.down('Shift');
+  await page.keyboard.down('ArrowRight');
+  await waitUntil(page, () => window.__chahan.control.tiltZ < -1.3, null, 30_000, 'Shift+→ to tilt the pan past 1.3 rad');
+  await page.keyboard.up('ArrowRight');
+  await page.keyboard.up('Shift');
   await waitUntil(page, () => document.querySelector('[data-testid=device]').textContent === 'keyboard', null, 10_000, 'the HUD to show keyboard input');
   await waitUntil(page, () => Number(document.querySelector('[data-testid=volume-plate]').dataset.m3) > 5e-6, null, 150_000, 'rice on the plate (> 5 mL)');
   const path = await screenshot(page, 'e2e-keyboard-spill.png');

@@ -7,7 +7,7 @@ import { assert, openApp } from './util.mjs';
 
 export const name = 'held keys tilt per simulated second (slow clock); no stuck key after a slow start';
 
-const KEY_TILT_RATE = 1.1; // src/input/keyboard.ts
+const KEY_TILT_RATE = 1.1; // src/input/keyboard.ts (Shift+tilt; below the slide onset without Shift)
 
 const simTime = (page) => page.evaluate(() => window.__chahan.primary.sim.time());
 const tiltZ = (page) => page.evaluate(() => window.__chahan.control.tiltZ);
@@ -44,9 +44,12 @@ export async function run(ctx) {
   const frame = () => page.evaluate(() => window.__slowClock.frame(500));
   for (let i = 0; i < 4; i++) await frame();
   const t0 = await simTime(page);
+  // Shift: the fast rate throughout (without it the tilt slows past the slide onset, ≈ 0.35 rad).
+  await page.keyboard.down('Shift');
   await page.keyboard.down('ArrowLeft');
   for (let i = 0; i < 20; i++) await frame();
   await page.keyboard.up('ArrowLeft');
+  await page.keyboard.up('Shift');
   const t1 = await simTime(page);
   for (let i = 0; i < 4; i++) await frame();
   const tilt = await tiltZ(page);
@@ -57,7 +60,8 @@ export async function run(ctx) {
   const ratio = await page.evaluate(() => document.querySelector(`[data-testid=sim-real]`).textContent);
   await page.close();
 
-  // 2. The issue's stuck key: default settings, wait 6 s, hold ← for 400 ms. Record when the
+  // 2. The issue's stuck key: default settings, wait 6 s, hold ← for 400 ms (at most the fast
+  //    rate: eased past the onset, so the bound below still holds). Record when the
   //    page handled the key events, in simulated time.
   const p2 = await ctx.context.newPage();
   await p2.addInitScript(() => {

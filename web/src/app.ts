@@ -16,6 +16,7 @@ import { Body, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
+import { slideOnsetRad } from './input/keyboard';
 import { makeEnvironment, makeKitchenTextures } from './scene/kitchen';
 import { ToolView } from './scene/tool-mesh';
 import { makeRiceTextures } from './scene/textures';
@@ -100,14 +101,17 @@ export class App {
     this.study = buildStudyPanel(this, parent, (v) => this.vrPanel.show(v));
     this.devices = new Devices(this.control, this.stage.renderer.domElement);
     this.devices.xr.onSecondary = () => this.resetRice();
+    this.devices.keyboard.onRefill = () => this.resetRice();
     this.devices.xr.onPrimary = () => this.study.primary();
     this.stepping = new Stepping(this);
     this.rebuild();
     readParams(this.primary.sim, this.settings);
+    this.followFriction();
     this.gui = buildGui(this.settings, {
       rebuild: () => this.rebuild(),
       params: () => this.applyParams(),
       reset: () => this.resetRice(),
+      level: () => this.control.level(),
       shadows: () => this.applyShadows(),
       quality: () => {
         const pin = this.settings.qualityPin ?? -1;
@@ -157,6 +161,12 @@ export class App {
 
   applyParams(): void {
     this.hud.showError(applyParams(this.worlds, this.settings));
+    this.followFriction();
+  }
+
+  /** The keyboard's tilt slows at the model's own friction angle (atan μs, read from the model). */
+  private followFriction(): void {
+    this.devices.keyboard.slideOnsetRad = slideOnsetRad(this.settings.muStatic);
   }
 
   /** For app/stepping.ts: the second hand's tool, and where a refused step is reported. */

@@ -36,10 +36,16 @@ export function timedKey(code: string, t: number, shiftKey = false) {
   return fakeKey(code, t, shiftKey);
 }
 
-/** A keyboard whose clock is the latest time given to timedKey() or KeyFrames.poll(). */
-export function testKeyboard(): KeyboardInput {
+/**
+ * A keyboard whose clock is the latest time given to timedKey() or KeyFrames.poll(). Its tilt is
+ * not eased unless `eased` (the timing tests count rate × held time); `eased` uses the model's
+ * default friction angle.
+ */
+export function testKeyboard(eased = false): KeyboardInput {
   keyClock = 0;
-  return new KeyboardInput(() => keyClock);
+  const k = new KeyboardInput(() => keyClock);
+  if (!eased) k.slideOnsetRad = Infinity;
+  return k;
 }
 
 /**

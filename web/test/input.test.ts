@@ -5,7 +5,7 @@
 import { describe, expect, it } from 'vitest';
 import { LIMITS, PAN_REST_POSITION, PanControl } from '../src/input/pan-control';
 import { PanDriver, POUR_SWING, pourSwing, slew } from '../src/input/pan-driver';
-import { KEY_TILT_RATE } from '../src/input/keyboard';
+import { DEFAULT_SLIDE_ONSET_RAD, KEY_EASE_BAND_RAD, KEY_TILT_RATE, KEY_TILT_SLOW_RATE, keyTiltEase, slideOnsetRad } from '../src/input/keyboard';
 import { PointerInput } from '../src/input/pointer';
 import { GamepadInput, STICK_MAX_TILT_Z } from '../src/input/gamepad';
 import { PhoneInput, phoneTilt, quatFromDeviceOrientation, shakeFromAcceleration } from '../src/input/phone';
@@ -217,12 +217,12 @@ describe('keyboard', () => {
     const pose = drive(c, 2);
     expect(rotateVec(pose.q, [0, 0, -1])[1]).toBeLessThan(-0.3);
   });
-  it('Shift+arrows and IJKL move, Q/E lift/lower, Space shakes, R levels', () => {
+  it('IJKL move, Q/E lift/lower, Space shakes, R levels', () => {
     const c = new PanControl();
     const k = testKeyboard();
       const f = new KeyFrames(k, c);
     f.poll(0);
-    k.onKeyDown(timedKey('ArrowRight', 0, true));
+    k.onKeyDown(timedKey('KeyL', 0));
     k.onKeyDown(timedKey('KeyI', 0));
     k.onKeyDown(timedKey('KeyQ', 0));
     k.onKeyDown(timedKey('Space', 0));
@@ -233,7 +233,7 @@ describe('keyboard', () => {
     expect(c.offset[1]).toBeCloseTo(0.1, 9);
     expect(c.offset[2]).toBeCloseTo(-0.1, 9);
     expect(c.shake).toBe(1);
-    for (const code of ['ArrowRight', 'KeyI', 'KeyQ', 'Space']) k.onKeyUp(timedKey(code, 400));
+    for (const code of ['KeyL', 'KeyI', 'KeyQ', 'Space']) k.onKeyUp(timedKey(code, 400));
     f.poll(500);
     f.poll(600);
     expect(c.shake).toBe(0);
@@ -298,6 +298,80 @@ describe('keyboard', () => {
     f.poll(1000);
     f.poll(2000);
     expect(c.tiltZ).toBeCloseTo(KEY_TILT_RATE * 0.2, 9);
+  });
+  it('eases the tilt near the slide onset: fast below it, slow past it, Shift fast throughout, back to level fast', () => {
+    const hold = (shift: boolean, seconds: number) => {
+      const c = new PanControl();
+      const k = testKeyboard(true);
+      const f = new KeyFrames(k, c);
+      f.poll(0);
+      k.onKeyDown(timedKey('ArrowRight', 0, shift));
+      for (let t = 50; t < seconds * 1000; t += 50) f.poll(t);
+      f.poll(seconds * 1000);
+      return { c, k, f };
+    };
+    // Below the band: the fast rate.
+    const below = (DEFAULT_SLIDE_ONSET_RAD - KEY_EASE_BAND_RAD) / KEY_TILT_RATE;
+    expect(-hold(false, below * 0.9).c.tiltZ).toBeCloseTo(KEY_TILT_RATE * below * 0.9, 6);
+    // 3 s held: past the onset at the slow rate, so much less than 3.3 rad; Shift: the limit.
+    const eased = hold(false, 3);
+    const tilt = -eased.c.tiltZ;
+    expect(tilt).toBeGreaterThan(DEFAULT_SLIDE_ONSET_RAD + 2 * KEY_TILT_SLOW_RATE);
+    expect(tilt).toBeLessThan(DEFAULT_SLIDE_ONSET_RAD + 3 * KEY_TILT_SLOW_RATE);
+    expect(-hold(true, 3).c.tiltZ).toBe(LIMITS.maxTilt);
+    // Past the onset one more simulated second adds the slow rate's worth.
+    const { c, k, f } = eased;
+    f.poll(4000);
+    expect(-c.tiltZ - tilt).toBeCloseTo(KEY_TILT_SLOW_RATE, 6);
+    // Back toward level is not eased: ← for 0.5 s takes back KEY_TILT_RATE × 0.5.
+    k.onKeyUp(timedKey('ArrowRight', 4000));
+    f.poll(4050);
+    const before = c.tiltZ;
+    k.onKeyDown(timedKey('ArrowLeft', 4050));
+    f.poll(4300);
+    f.poll(4550);
+    k.onKeyUp(timedKey('ArrowLeft', 4550));
+    f.poll(4600);
+    f.poll(4650);
+    expect(c.tiltZ - before).toBeCloseTo(KEY_TILT_RATE * 0.5, 6);
+  });
+  it("the ease's onset is the friction angle atan μs; its factor falls smoothly from 1 to slow/fast", () => {
+    expect(slideOnsetRad(0.36)).toBeCloseTo(DEFAULT_SLIDE_ONSET_RAD, 12);
+    expect(slideOnsetRad(1)).toBeCloseTo(Math.PI / 4, 12);
+    expect(slideOnsetRad(Number.NaN)).toBe(DEFAULT_SLIDE_ONSET_RAD);
+    const e = keyTiltEase(0.5);
+    expect(e(0)).toBe(1);
+    expect(e(0.5 - KEY_EASE_BAND_RAD)).toBe(1);
+    expect(e(0.5)).toBeCloseTo(KEY_TILT_SLOW_RATE / KEY_TILT_RATE, 12);
+    expect(e(1.5)).toBeCloseTo(KEY_TILT_SLOW_RATE / KEY_TILT_RATE, 12);
+    let prev = 1;
+    for (let t = 0; t <= 1; t += 0.01) {
+      expect(e(t)).toBeLessThanOrEqual(prev + 1e-12);
+      prev = e(t);
+    }
+  });
+  it('Backspace refills (once per press, auto-repeat ignored) and levels; Shift+arrows tilt, they do not move', () => {
+    const c = new PanControl();
+    const k = testKeyboard();
+    let refills = 0;
+    k.onRefill = () => {
+      refills++;
+      c.level();
+    };
+    const f = new KeyFrames(k, c);
+    f.poll(0);
+    k.onKeyDown(timedKey('ArrowRight', 0, true));
+    f.poll(200);
+    k.onKeyUp(timedKey('ArrowRight', 200, true));
+    f.poll(250);
+    expect(c.tiltZ).toBeCloseTo(-KEY_TILT_RATE * 0.2, 9);
+    expect(c.offset).toEqual([0, 0, 0]);
+    k.onKeyDown(timedKey('Backspace', 300));
+    k.onKeyDown({ ...timedKey('Backspace', 350), repeat: true });
+    f.poll(400);
+    expect(refills).toBe(1);
+    expect(c.tiltZ).toBe(0);
+    expect(c.lastDevice).toBe('keyboard');
   });
   it('ignores keys typed into text fields', () => {
     const c = new PanControl();

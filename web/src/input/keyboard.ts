@@ -1,14 +1,24 @@
 /**
  * Keyboard: key events only record when each key went down and up; poll() (called by the frame
  * function once per frame) turns the time each key was held since the last poll into PanControl
- * changes. Holding a tilt key keeps tilting at a fixed rate; the tilt stays when the key is
- * released (so a pour can be held), R levels.
+ * changes. Holding a tilt key keeps tilting; the tilt stays when the key is released (so a pour
+ * can be held), R levels the pan (the rice stays), Backspace refills the pan and levels it.
+ *
+ * Eased tilt (controls a beginner can hold): a held tilt key turns the pan at KEY_TILT_RATE
+ * until the tilt nears the angle where the rice starts to slide on the floor (the friction
+ * angle atan μs of the model's own parameters, `slideOnsetRad`, set by the App from the model),
+ * then at KEY_TILT_SLOW_RATE. So a beginner who holds → until rice leaves the pan and lets go a
+ * reaction time later has tilted a few degrees too far, not half a radian, and serves onto the
+ * plate (e2e/16-beginner-pour: 100 % of what leaves; at the fast rate half lands on the
+ * counter). Shift with a tilt key tilts at the fast rate throughout. Tilting back toward level
+ * is never eased.
  *
  * Held time comes from the events' timestamps, not from counting frames: a tap shorter than a
  * frame still counts, and the result does not depend on the frame rate. What a poll hands on is
  * a rate (the share of the last frame each key was down × the key's rate), which PanControl
- * integrates per simulation step: the pan moves KEY_TILT_RATE per simulated second, so a machine
- * that simulates slower than real time tilts slower rather than catching up in a swing.
+ * integrates per simulation step (easing per step by the tilt reached): the pan moves
+ * KEY_TILT_RATE per simulated second, so a machine that simulates slower than real time tilts
+ * slower rather than catching up in a swing.
  *
  * A stuck-key bug came from delivery, not from the key: on a page whose frames take a second
  * (software WebGL), the key-up event is stamped when the browser receives it but handled only
@@ -16,20 +26,50 @@
  * now takes back what was counted after its own timestamp, and a key-down handled late adds what
  * it missed, so a press counts exactly up − down.
  */
-import type { PanControl } from './pan-control';
+import type { PanControl, TiltEase } from './pan-control';
 
-export const KEY_TILT_RATE = 1.1; // rad/s while a tilt key is held
+export const KEY_TILT_RATE = 1.1; // rad/s while a tilt key is held (with Shift: throughout)
+/** rad/s past the slide onset (≈ 20°/s): the rice leaves a 0.8 L serving at about 60–65°. */
+export const KEY_TILT_SLOW_RATE = 0.35;
 export const KEY_MOVE_RATE = 0.25; // m/s while a move key is held
+/**
+ * The angle where rice starts to slide on the pan's floor with the model's default floor
+ * friction μs = 0.36 (crates/chahan/src/base/params.rs): atan 0.36 ≈ 19.8°. Used until the App
+ * hands the keyboard the running model's own μs (KeyboardInput.slideOnsetRad).
+ */
+export const DEFAULT_SLIDE_ONSET_RAD = Math.atan(0.36);
+/** The tilt rate eases from fast to slow over this much tilt below the onset, rad (≈ 8.6°). */
+export const KEY_EASE_BAND_RAD = 0.15;
+
+/** The slide onset (friction angle) for a floor friction μs, rad. */
+export function slideOnsetRad(muStatic: number): number {
+  return Number.isFinite(muStatic) && muStatic >= 0 ? Math.atan(muStatic) : DEFAULT_SLIDE_ONSET_RAD;
+}
+
+/**
+ * The keyboard's tilt ease for a slide onset: 1 (KEY_TILT_RATE) up to KEY_EASE_BAND_RAD below
+ * the onset, then smoothly down to KEY_TILT_SLOW_RATE / KEY_TILT_RATE at and past it.
+ */
+export function keyTiltEase(onsetRad: number): TiltEase {
+  const slow = KEY_TILT_SLOW_RATE / KEY_TILT_RATE;
+  const from = onsetRad - KEY_EASE_BAND_RAD;
+  return (tilt) => {
+    const u = Math.min(1, Math.max(0, (tilt - from) / KEY_EASE_BAND_RAD));
+    return 1 + (slow - 1) * u * u * (3 - 2 * u);
+  };
+}
 
 /** On-screen help; also the single source for what the keys do. */
 export const KEY_HELP: [string, string][] = [
-  ['←/→ or A/D', 'tilt left/right (→ pours onto the plate)'],
+  ['←/→ or A/D', 'tilt left/right (→ pours onto the plate); slows where the rice starts to slide'],
   ['↑/↓ or W/S', 'tilt away/toward you'],
-  ['J/L, I/K or Shift+arrows', 'move the pan'],
+  ['Shift + tilt key', 'tilt fast (no slowing)'],
+  ['J/L, I/K', 'move the pan'],
   ['Q / E', 'lift / lower the pan'],
   ['Space (hold)', 'shake (toss)'],
   ['T', "one chef's toss (Ko & Hu 2020)"],
-  ['R', 'level the pan'],
+  ['R', 'level the pan (keeps the rice)'],
+  ['Backspace', 'refill: fresh rice, pan levelled'],
   ['Mouse/touch drag', 'tilt; right-drag/two fingers orbit the view'],
 ];
 
@@ -48,11 +88,29 @@ export class KeyboardInput {
   private readonly pending = new Map<string, number>();
   private lastPoll = -Infinity;
   private levelRequested = false;
+  private refillRequested = false;
   private tossRequested = false;
+  /** Shift is down: tilt keys tilt at the fast rate throughout. */
+  private shift = false;
+  /** The tilt where the rice starts to slide (the model's friction angle), rad: the ease's onset. */
+  private onset = DEFAULT_SLIDE_ONSET_RAD;
+  private ease: TiltEase = keyTiltEase(DEFAULT_SLIDE_ONSET_RAD);
+  /** Backspace: fresh rice in a level pan (the App's resetRice). Called from poll(). */
+  onRefill: (() => void) | null = null;
   private detach: (() => void) | null = null;
 
   /** `clock` is the poll's clock (performance.now() in the app), ms. */
   constructor(private readonly clock: () => number = () => performance.now()) {}
+
+  get slideOnsetRad(): number {
+    return this.onset;
+  }
+  /** Sets where the tilt slows (the running model's friction angle, slideOnsetRad(μs)); Infinity: never. */
+  set slideOnsetRad(rad: number) {
+    if (!(rad >= 0) || rad === this.onset) return;
+    this.onset = rad;
+    this.ease = keyTiltEase(rad);
+  }
 
   /** The event's time on the poll clock, ms. */
   private stamp(e: Pick<KeyboardEvent, 'timeStamp'>): number {
@@ -65,7 +123,10 @@ export class KeyboardInput {
   attach(target: Pick<Window, 'addEventListener' | 'removeEventListener'>): void {
     const down = (e: Event) => this.onKeyDown(e as KeyboardEvent);
     const up = (e: Event) => this.onKeyUp(e as KeyboardEvent);
-    const blur = () => this.releaseAll(this.clock());
+    const blur = () => {
+      this.shift = false;
+      this.releaseAll(this.clock());
+    };
     target.addEventListener('keydown', down);
     target.addEventListener('keyup', up);
     target.addEventListener('blur', blur);
@@ -82,12 +143,15 @@ export class KeyboardInput {
   }
 
   onKeyDown(e: KeyEventLike): void {
+    this.shift = e.shiftKey === true;
     if (isTextField(e.target)) return;
-    const code = this.normalise(e.code, e.shiftKey);
+    const code = this.normalise(e.code);
     if (code === null) return;
-    e.preventDefault(); // arrows/space would scroll the page
+    e.preventDefault(); // arrows/space would scroll the page, Backspace might navigate
     if (code === 'level') this.levelRequested = true;
-    else if (code === 'toss') {
+    else if (code === 'refill') {
+      if (!e.repeat) this.refillRequested = true;
+    } else if (code === 'toss') {
       if (!e.repeat) this.tossRequested = true;
     } else if (!this.held.has(code)) {
       // Auto-repeat keeps the first. Pressed before the last poll but handled after it: the
@@ -99,10 +163,9 @@ export class KeyboardInput {
   }
 
   onKeyUp(e: Pick<KeyboardEvent, 'code' | 'shiftKey' | 'timeStamp'>): void {
-    // Release both meanings: Shift may have changed between down and up.
-    for (const code of [this.normalise(e.code, false), this.normalise(e.code, true)]) {
-      if (code) this.release(code, this.stamp(e));
-    }
+    this.shift = e.shiftKey === true;
+    const code = this.normalise(e.code);
+    if (code) this.release(code, this.stamp(e));
   }
 
   private release(code: string, t: number): void {
@@ -129,6 +192,12 @@ export class KeyboardInput {
    * integrated per simulation step (PanControl.advance).
    */
   poll(control: PanControl, now: number): void {
+    if (this.refillRequested) {
+      this.refillRequested = false;
+      this.levelRequested = false; // a refill levels too
+      this.onRefill?.();
+      control.lastDevice = 'keyboard';
+    }
     if (this.levelRequested) {
       this.levelRequested = false;
       control.level();
@@ -159,25 +228,13 @@ export class KeyboardInput {
     const mx = (duty('move-right') - duty('move-left')) * KEY_MOVE_RATE;
     const my = (duty('lift') - duty('lower')) * KEY_MOVE_RATE;
     const mz = (duty('move-near') - duty('move-far')) * KEY_MOVE_RATE;
-    control.setRates('keyboard', rx, rz, [mx, my, mz]);
+    control.setRates('keyboard', rx, rz, [mx, my, mz], this.shift ? null : this.ease);
     if (rx !== 0 || rz !== 0 || mx !== 0 || my !== 0 || mz !== 0) control.lastDevice = 'keyboard';
     control.setShake(this.held.has('shake') || (this.pending.get('shake') ?? 0) > 0 ? 1 : 0, 'keyboard');
     this.pending.clear();
   }
 
-  private normalise(code: string, shift: boolean): string | null {
-    if (shift) {
-      switch (code) {
-        case 'ArrowLeft':
-          return 'move-left';
-        case 'ArrowRight':
-          return 'move-right';
-        case 'ArrowUp':
-          return 'move-far';
-        case 'ArrowDown':
-          return 'move-near';
-      }
-    }
+  private normalise(code: string): string | null {
     switch (code) {
       case 'ArrowLeft':
       case 'KeyA':
@@ -207,6 +264,8 @@ export class KeyboardInput {
         return 'shake';
       case 'KeyR':
         return 'level';
+      case 'Backspace':
+        return 'refill';
       case 'KeyT':
         return 'toss';
       default:

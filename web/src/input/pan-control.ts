@@ -23,6 +23,13 @@ export const LIMITS = {
   offsetMax: [0.3, 0.35, 0.25] as Vec3,
 };
 
+/**
+ * How a rate device's tilt rate changes with the tilt it has reached: the factor (0..1] by which
+ * a rate that tilts the pan further from level is multiplied at tilt magnitude `tiltRad`
+ * (hypot of tiltX and tiltZ). Rates back toward level are never eased.
+ */
+export type TiltEase = (tiltRad: number) => number;
+
 export type DeviceName = 'keyboard' | 'pointer' | 'gamepad' | 'phone' | 'wiimote' | 'xr' | 'replay' | 'none';
 
 export class PanControl {
@@ -48,23 +55,32 @@ export class PanControl {
    * a held key tilts a tenth as far per real second, exactly as far per simulated second, and
    * the rice sees the same motion as on a fast machine instead of a catch-up swing.
    */
-  private readonly rates = new Map<DeviceName, { tilt: [number, number]; move: Vec3 }>();
+  private readonly rates = new Map<DeviceName, { tilt: [number, number]; move: Vec3; ease: TiltEase | null }>();
 
-  /** Tilt rates about world x and z (rad/s) and move rate (m/s) of `device`, until changed. */
-  setRates(device: DeviceName, tiltRateX: number, tiltRateZ: number, move: Vec3 = [0, 0, 0]): void {
+  /**
+   * Tilt rates about world x and z (rad/s) and move rate (m/s) of `device`, until changed.
+   * With `ease`, the tilt rate is eased per step by the tilt reached (the keyboard's slow pour).
+   */
+  setRates(device: DeviceName, tiltRateX: number, tiltRateZ: number, move: Vec3 = [0, 0, 0], ease: TiltEase | null = null): void {
     if (![tiltRateX, tiltRateZ, ...move].every(Number.isFinite)) return;
     if (tiltRateX === 0 && tiltRateZ === 0 && move.every((m) => m === 0)) {
       this.rates.delete(device);
       return;
     }
-    this.rates.set(device, { tilt: [tiltRateX, tiltRateZ], move: [...move] });
+    this.rates.set(device, { tilt: [tiltRateX, tiltRateZ], move: [...move], ease });
   }
 
   /** Integrates the devices' rates over one simulation step of h seconds. */
   advance(h: number): void {
     if (!(h > 0)) return;
     for (const [device, r] of this.rates) {
-      if (r.tilt[0] !== 0 || r.tilt[1] !== 0) this.addTilt(r.tilt[0] * h, r.tilt[1] * h, device);
+      if (r.tilt[0] !== 0 || r.tilt[1] !== 0) {
+        // Eased per step, from the tilt reached so far: a frame of many steps cannot overshoot.
+        // Only a rate that tilts further from level (its component along the tilt > 0) is eased.
+        const away = r.tilt[0] * this.tiltX + r.tilt[1] * this.tiltZ > 0;
+        const f = r.ease && away ? r.ease(Math.hypot(this.tiltX, this.tiltZ)) : 1;
+        this.addTilt(r.tilt[0] * f * h, r.tilt[1] * f * h, device);
+      }
       if (r.move.some((m) => m !== 0)) this.addOffset([r.move[0] * h, r.move[1] * h, r.move[2] * h], device);
     }
   }

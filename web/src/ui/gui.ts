@@ -49,7 +49,10 @@ export interface GuiCallbacks {
   rebuild(): void;
   /** Model parameters changed (applied to the running simulation). */
   params(): void;
+  /** Fresh rice, the pan levelled (the Backspace key). */
   reset(): void;
+  /** Level the pan, the rice stays (the R key). */
+  level?(): void;
   shadows(): void;
   /** The quality pin changed. */
   quality?(): void;
@@ -78,7 +81,9 @@ export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
     view.add(settings, 'qualityPin', levels).name('drawing quality').onChange(cb.quality);
     view.add(settings, 'qualityChosen').name('now drawing').disable().listen();
   }
-  gui.add({ reset: cb.reset }, 'reset').name('reset rice (R level pan)');
+  // Each button says what it does and which key does the same (input/keyboard.ts's KEY_HELP).
+  gui.add({ reset: cb.reset }, 'reset').name('refill: fresh rice, pan levelled (Backspace)');
+  if (cb.level) gui.add({ level: cb.level }, 'level').name('level the pan, keep the rice (R)');
   if (window.innerWidth < 1100 || window.innerHeight < 700) gui.close();
   return gui;
 }
