@@ -98,7 +98,8 @@ export class App {
     this.labels = h('div', { id: 'labels' });
     parent.append(this.labels);
     this.hud = new Hud(parent);
-    this.study = buildStudyPanel(this, parent, (v) => this.vrPanel.show(v));
+    // In the body, beside lil-gui's root: #app (position: fixed) is a stacking context below it.
+    this.study = buildStudyPanel(this, document.body, (v) => this.vrPanel.show(v));
     this.devices = new Devices(this.control, this.stage.renderer.domElement);
     this.devices.xr.onSecondary = () => this.resetRice();
     this.devices.keyboard.onRefill = () => this.resetRice();

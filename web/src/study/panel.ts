@@ -6,6 +6,7 @@
 import { findModel, Model } from '../wasm/abi';
 import type { Volumes } from '../wasm/chahan';
 import { download, h } from '../ui/dom';
+import { panels, releaseFocus, trapTab } from '../ui/panels';
 import { describePlating, type PlatingReport } from './plating';
 import { QUESTIONS, SCALE_ANCHORS, StudySession, TASKS, type StudyContext } from './session';
 
@@ -48,6 +49,8 @@ export class StudyPanel {
   private platingLine: HTMLElement | null = null;
   /** Score highlighted by the VR thumbstick. */
   vrScore = 4;
+  /** The screen shown is a modal dialog (setup, question, the end): Tab stays inside it. */
+  private modal = false;
 
   constructor(
     parent: HTMLElement,
@@ -55,6 +58,8 @@ export class StudyPanel {
   ) {
     this.root = h('div', { id: 'study', 'data-testid': 'study-panel', hidden: true, role: 'dialog', 'aria-label': 'User study' });
     parent.append(this.root);
+    panels().add(this); // Escape closes it
+    trapTab(this.root, () => this.open && this.modal);
     // Keyboard alone: the digit keys 1–7 answer a question (the score buttons are also Tab-able).
     window.addEventListener('keydown', (e) => {
       if (this.session?.step.kind !== 'question' || e.altKey || e.ctrlKey || e.metaKey) return;
@@ -80,17 +85,28 @@ export class StudyPanel {
   }
 
   close(): void {
+    releaseFocus(this.root);
     this.root.hidden = true;
     this.session = null;
     this.host.mirror(null);
   }
 
-  private render(...children: (Node | string)[]): void {
+  /**
+   * Shows a screen. The × comes last in Tab order (the screen's own controls first; style.css
+   * puts it top right); `modal` screens (setup, questions, the end) are dialogs over the scene,
+   * the task screens sit at the top, clear of the HUD and the settings, so the pan stays in view.
+   */
+  private render(modal: boolean, ...children: (Node | string)[]): void {
     this.platingLine = null;
+    this.modal = modal;
+    this.root.classList.toggle('task', !modal);
+    if (modal) this.root.setAttribute('aria-modal', 'true');
+    else this.root.removeAttribute('aria-modal');
     this.root.replaceChildren(
-      h('button', { type: 'button', class: 'close', title: 'Close the study', onclick: () => this.close() }, '×'),
       ...children,
+      h('button', { type: 'button', class: 'close', 'data-testid': 'study-close', title: 'Close the study', 'aria-label': 'Close the study', onclick: () => this.close() }, '×'),
     );
+    if (this.root.hidden) panels().opened(this);
     this.root.hidden = false;
   }
 
@@ -110,6 +126,7 @@ export class StudyPanel {
       this.show();
     });
     this.render(
+      true,
       h('h2', {}, 'User study (thesis §4.3)'),
       h('p', {}, 'Per condition: free play, the spill task, the overall task, then 7-point naturalness questions. Answers download as CSV at the end (and stay in this browser’s storage).'),
       h('label', {}, 'Participant ID ', id),
@@ -139,7 +156,7 @@ export class StudyPanel {
       const label = step.task === 'free-play' ? 'Next' : 'Done';
       const btn = h('button', { type: 'button', 'data-testid': 'study-next' }, label);
       btn.addEventListener('click', () => this.primary());
-      this.render(progress, h('h2', {}, t.en), h('p', { class: 'ja' }, t.ja), h('p', {}, t.detail), h('p', { class: 'hint' }, `Condition ${step.condition + 1}`), btn);
+      this.render(false, progress, h('h2', {}, t.en), h('p', { class: 'ja' }, t.ja), h('p', {}, t.detail), h('p', { class: 'hint' }, `Condition ${step.condition + 1}`), btn);
       if (step.task === 'overall' && this.host.plating) {
         // The plating lesson: the serving task shows how much is served and how the pile stands.
         const line = h('p', { class: 'hint', 'data-testid': 'plating-report', 'aria-live': 'off' }, '–');
@@ -159,7 +176,7 @@ export class StudyPanel {
         scale.append(b);
       }
       this.vrScore = 4;
-      this.render(progress, h('h2', {}, q.en), h('p', { class: 'ja' }, q.ja), h('p', { class: 'hint' }, 'Keys 1–7 answer.'), scale);
+      this.render(true, progress, h('h2', {}, q.en), h('p', { class: 'ja' }, q.ja), h('p', { class: 'hint' }, 'Keys 1–7 answer.'), scale);
       this.focusFirst('[data-testid=score-4]');
       this.mirrorQuestion();
     } else {
@@ -175,7 +192,7 @@ export class StudyPanel {
       again.addEventListener('click', () => download(name, csv, 'text/csv;charset=utf-8'));
       const next = h('button', { type: 'button', 'data-testid': 'study-new' }, 'Next participant');
       next.addEventListener('click', () => this.showSetup());
-      this.render(h('h2', {}, 'Thank you! / ありがとうございました'), h('p', {}, `The answers were saved as ${name}.`), again, next);
+      this.render(true, h('h2', {}, 'Thank you! / ありがとうございました'), h('p', {}, `The answers were saved as ${name}.`), again, next);
       this.focusFirst('[data-testid=study-download]');
       this.host.mirror({ title: 'Thank you! / ありがとうございました', body: 'You can take off the headset.', question: false });
     }

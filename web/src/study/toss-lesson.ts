@@ -8,6 +8,7 @@
  */
 import type { Volumes } from '../wasm/chahan';
 import { download, h } from '../ui/dom';
+import { panels, releaseFocus } from '../ui/panels';
 import { csvCell } from './session';
 
 export const LESSON_TOSSES = 10;
@@ -111,20 +112,34 @@ export class TossLessonPanel {
   private shown = -1;
 
   constructor(parent: HTMLElement) {
-    this.root = h('div', { id: 'toss-lesson', 'data-testid': 'toss-lesson', hidden: true });
+    // Not modal: the pan is played while it is open. tabindex −1: focus can be put on the panel
+    // itself (not on a button, which Space, the shake key, would press).
+    this.root = h('div', { id: 'toss-lesson', 'data-testid': 'toss-lesson', hidden: true, role: 'dialog', 'aria-label': 'Toss lesson', tabindex: '-1' });
     parent.append(this.root);
+    panels().add(this); // Escape closes it
+  }
+
+  get open(): boolean {
+    return this.lesson !== null;
   }
 
   toggle(): void {
     if (this.lesson) {
-      this.lesson = null;
-      this.root.hidden = true;
+      this.close();
       return;
     }
     this.lesson = new TossLesson();
     this.shown = -1;
     this.root.hidden = false;
     this.render();
+    panels().opened(this);
+    this.root.focus({ preventScroll: true });
+  }
+
+  close(): void {
+    releaseFocus(this.root);
+    this.lesson = null;
+    this.root.hidden = true;
   }
 
   /** Once per frame: redraws when a toss was counted. */
@@ -136,9 +151,10 @@ export class TossLessonPanel {
     const l = this.lesson;
     if (!l) return;
     this.shown = l.tosses.length;
-    const close = h('button', { type: 'button', class: 'close', title: 'Close the lesson', onclick: () => this.toggle() }, '×');
+    // Last in Tab order (style.css puts it top right).
+    const close = h('button', { type: 'button', class: 'close', 'data-testid': 'toss-lesson-close', title: 'Close the lesson', 'aria-label': 'Close the lesson', onclick: () => this.close() }, '×');
     if (!l.done) {
-      this.root.replaceChildren(close, h('h2', {}, 'Toss lesson'), h('p', {}, `Toss the rice ${LESSON_TOSSES} times (T, gamepad Y, or flick the controller/phone up).`), h('p', { 'data-testid': 'toss-count' }, `Tosses: ${l.tosses.length} / ${LESSON_TOSSES}`));
+      this.root.replaceChildren(h('h2', {}, 'Toss lesson'), h('p', {}, `Toss the rice ${LESSON_TOSSES} times (T, gamepad Y, or flick the controller/phone up).`), h('p', { 'data-testid': 'toss-count' }, `Tosses: ${l.tosses.length} / ${LESSON_TOSSES}`), close);
       return;
     }
     const s = l.summary();
@@ -146,7 +162,6 @@ export class TossLessonPanel {
     const csv = h('button', { type: 'button', 'data-testid': 'toss-csv' }, 'Download CSV');
     csv.addEventListener('click', () => download('toss-lesson.csv', l.toCSV(), 'text/csv;charset=utf-8'));
     this.root.replaceChildren(
-      close,
       h('h2', {}, 'Toss lesson: you and the chef'),
       h(
         'table',
@@ -158,6 +173,7 @@ export class TossLessonPanel {
         row('rice lost', `${(100 * s.fractionLost).toFixed(1)} %`, `${(100 * CHEF.fractionLost).toFixed(1)} %`),
       ),
       csv,
+      close,
     );
   }
 }

@@ -6,6 +6,7 @@ import GUI from 'lil-gui';
 import { DEFAULT_LATTICE, LATTICE_PRESETS } from '../sim/presets';
 import { Container, findModel, Model, MODELS } from '../wasm/abi';
 import { QUALITY_LEVELS } from '../scene/quality';
+import { panels } from './panels';
 
 export interface Settings {
   lattice: string;
@@ -85,5 +86,11 @@ export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
   gui.add({ reset: cb.reset }, 'reset').name('refill: fresh rice, pan levelled (Backspace)');
   if (cb.level) gui.add({ level: cb.level }, 'level').name('level the pan, keep the rice (R)');
   if (window.innerWidth < 1100 || window.innerHeight < 700) gui.close();
+  // Escape closes the settings as well (after any panel opened since).
+  const panel = { get open() { return !gui.domElement.classList.contains('lil-closed'); }, close: () => gui.close() };
+  panels().add(panel);
+  gui.onOpenClose((g) => {
+    if (g === gui && panel.open) panels().opened(panel);
+  });
   return gui;
 }

@@ -9,6 +9,7 @@ import { TOOL_KEY_HELP } from '../input/tool-control';
 import { TOOL_PAD_HELP } from '../input/tool-gamepad';
 import { h } from './dom';
 import { titleSvg } from './title-glyphs';
+import { panels } from './panels';
 
 export interface HudStats {
   volumes: Volumes;
@@ -84,6 +85,10 @@ export class Hud {
     );
     this.buttons = h('div', { id: 'buttons' });
     parent.append(this.root, help, this.buttons);
+    // Escape folds the controls help too (after any panel opened since).
+    const helpPanel = { get open() { return help.open; }, close: () => (help.open = false) };
+    panels().add(helpPanel);
+    help.addEventListener('toggle', () => help.open && panels().opened(helpPanel));
   }
 
   addButton(label: string, testid: string, onClick: () => void): HTMLButtonElement {
