@@ -15,11 +15,14 @@ export async function run(ctx) {
   await page.fill('[data-testid=study-participant]', 'P-e2e');
   await page.selectOption('[data-testid=study-order]', 'thesis only');
   await click('[data-testid=study-start]');
-  // Free play, spill task (tilt a little so something happens), overall task.
-  for (let task = 0; task < 3; task++) {
-    await page.waitForSelector('[data-testid=study-next]');
-    if (task === 1) await holdKey(page, 'ArrowRight', 300);
-    await click('[data-testid=study-next]');
+  // Free play (tilt a little), then the spill and overall tasks skipped (a task ends only when
+  // tried or skipped: e2e/18-study-data does them).
+  await page.waitForSelector('[data-testid=study-next]');
+  await holdKey(page, 'ArrowRight', 300);
+  await click('[data-testid=study-next]');
+  for (let task = 1; task < 3; task++) {
+    await page.waitForSelector('[data-testid=study-skip]');
+    await click('[data-testid=study-skip]');
   }
   const download = page.waitForEvent('download', { timeout: 60_000 });
   const scores = [5, 4, 6, 3];
@@ -37,6 +40,10 @@ export async function run(ctx) {
   assert(rows.slice(1).every((r) => r.startsWith('P-e2e,')), 'rows carry the participant id');
   assert(rows[1].includes(',thesis,'), 'rows carry the condition');
   assert(/,5,/.test(rows[1]), 'the first score is in the row');
+  const header = rows[0].split(',');
+  const cell = (k) => rows[1].split(',')[header.indexOf(k)];
+  assert(cell('spill_status') === 'skipped' && cell('overall_status') === 'skipped', `the skipped tasks are recorded as skipped (${cell('spill_status')}, ${cell('overall_status')})`);
+  assert(cell('input_device') === 'keyboard', `input_device is the keyboard that tilted the pan in free play (${cell('input_device')})`);
   assert(await page.isVisible('[data-testid=study-download]'), 'the panel offers the CSV again');
   assert(errors.length === 0, `no console errors:\n${errors.join('\n')}`);
   await page.close();

@@ -67,9 +67,11 @@ export async function run(ctx) {
   assert(order === 'thesis only', `the arrow keys pick the order (${order})`);
   await tabTo(page, 'study-start');
   await page.keyboard.press('Enter');
+  // Free play: Next; the spill and overall tasks (nothing tried): Skip task.
   for (let task = 0; task < 3; task++) {
-    await page.waitForSelector('[data-testid=study-next]');
-    await tabTo(page, 'study-next');
+    const id = task === 0 ? 'study-next' : 'study-skip';
+    await page.waitForSelector(`[data-testid=${id}]`);
+    await tabTo(page, id);
     await page.keyboard.press('Enter');
   }
   await page.waitForSelector('[data-testid=score-4]');

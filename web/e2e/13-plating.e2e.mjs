@@ -16,10 +16,10 @@ export async function run(ctx) {
   await page.fill('[data-testid=study-participant]', 'P-plating');
   await page.selectOption('[data-testid=study-order]', 'thesis only');
   await click('[data-testid=study-start]');
-  for (let task = 0; task < 2; task++) {
-    await page.waitForSelector('[data-testid=study-next]');
-    await click('[data-testid=study-next]');
-  }
+  await page.waitForSelector('[data-testid=study-next]');
+  await click('[data-testid=study-next]'); // free play
+  await page.waitForSelector('[data-testid=study-skip]');
+  await click('[data-testid=study-skip]'); // the spill task, skipped
   await page.waitForSelector('[data-testid=plating-report]');
   // Pour towards the plate in small taps, until rice is on the plate.
   for (let k = 0; k < 40; k++) {

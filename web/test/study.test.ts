@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { csvCell, QUESTIONS, SCALE_ANCHORS, StudySession } from '../src/study/session';
+import { csvCell, QUESTIONS, SCALE_ANCHORS, StudySession, taskAttempted } from '../src/study/session';
 
 /** RFC 4180 reader (quoted cells may hold commas and quotes). */
 function parseCSV(text: string): string[][] {
@@ -72,6 +72,34 @@ describe('StudySession', () => {
     expect(col('question_en', last)).toBe(QUESTIONS[3]!.en);
     expect(col('model', last)).toBe('lattice-only [14]');
     expect(col('spill_task_s', last)).toBe('11.000');
+  });
+  it('a task ends only when tried or skipped; a model that cannot spill records its tasks so; input_device is what moved the pan', () => {
+    const s = new StudySession('P08', [{ model: 'thesis' }, { model: 'lattice-only [14]', canSpill: false }]);
+    const ctx = { lattice: 'ring n=16 (817 points)', latticePoints: 817 };
+    const untouched = { initial: 8e-4, pan: 8e-4, air: 0, plate: 0, counter: 0 };
+    expect(taskAttempted('free-play', untouched)).toBe(true);
+    expect(taskAttempted('spill', untouched)).toBe(false);
+    s.beginTask(ctx);
+    s.endTask(untouched, null, ['keyboard']); // free play: Next needs nothing
+    s.beginTask(ctx);
+    expect(() => s.endTask(untouched, null, [])).toThrow(/not tried/);
+    s.endTask({ ...untouched, pan: 7e-4, plate: 1e-4 }, null, ['keyboard', 'pointer']);
+    s.beginTask(ctx);
+    s.endTask(untouched, null, [], 'skipped');
+    for (let q = 0; q < QUESTIONS.length; q++) s.answer(4);
+    for (let k = 0; k < 3; k++) {
+      s.beginTask(ctx);
+      s.endTask(untouched, null, []); // lattice-only: Done is accepted, recorded as not possible
+    }
+    for (let q = 0; q < QUESTIONS.length; q++) s.answer(3);
+    const rows = parseCSV(s.toCSV().slice(1));
+    const header = rows[0]!;
+    const col = (name: string, r: string[]) => r[header.indexOf(name)];
+    const [thesis, lattice] = [rows[1]!, rows[rows.length - 1]!];
+    expect(col('input_device', thesis)).toBe('keyboard+pointer');
+    expect([col('free_play_status', thesis), col('spill_status', thesis), col('overall_status', thesis), col('model_can_spill', thesis)]).toEqual(['done', 'done', 'skipped', 'yes']);
+    expect(col('input_device', lattice)).toBe('none');
+    expect([col('free_play_status', lattice), col('spill_status', lattice), col('overall_status', lattice), col('model_can_spill', lattice)]).toEqual(['done', 'model-cannot-spill', 'model-cannot-spill', 'no']);
   });
   it('rejects out-of-range scores and out-of-order calls', () => {
     const s = new StudySession('x', [{ model: 'thesis' }]);

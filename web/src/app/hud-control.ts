@@ -93,6 +93,7 @@ export function buildStudyPanel(app: StudyHost, parent: HTMLElement, mirror: (v:
     volumes: () => app.primary.sim.volumes(),
     plating: () => app.platingNow(),
     context: () => ({ lattice: latticePreset(app.settings.lattice).label, latticePoints: app.primary.sim.latticeLen(Body.Pan), device: app.control.lastDevice }),
+    movers: () => app.control.takeMovers(),
     mirror,
   });
 }

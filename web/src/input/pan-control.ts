@@ -46,8 +46,22 @@ export class PanControl {
    * or by a replayed recording. While set it replaces tilt/offset/shake.
    */
   absolute: Pose | null = null;
-  /** The device that wrote last, for the HUD and the study log. */
+  /** The device that wrote last, for the HUD. */
   lastDevice: DeviceName = 'none';
+  /** Every device that moved the pan since takeMovers() (the study's input_device), in order. */
+  private readonly movers = new Set<DeviceName>();
+
+  /** The devices that moved the pan (tilt, offset, shake, pose, toss) since the last call. */
+  takeMovers(): DeviceName[] {
+    const list = [...this.movers];
+    this.movers.clear();
+    return list;
+  }
+
+  private moved(device: DeviceName): void {
+    this.lastDevice = device;
+    if (device !== 'none' && device !== 'replay') this.movers.add(device);
+  }
   /**
    * Rates set by rate devices (held keys, a deflected stick), one entry per device so that an
    * idle device's zero cannot cancel another's. They are integrated by advance(h) once per
@@ -91,14 +105,14 @@ export class PanControl {
   /** Asks for one chef's toss (Ko & Hu 2020 kinematics, see pan-driver.ts). */
   requestToss(device: DeviceName): void {
     this.tossRequests = Math.min(this.tossRequests + 1, 3);
-    this.lastDevice = device;
+    this.moved(device);
   }
 
   setTilt(tiltX: number, tiltZ: number, device: DeviceName): void {
     if (!Number.isFinite(tiltX) || !Number.isFinite(tiltZ)) return;
     this.tiltX = clamp(tiltX, -LIMITS.maxTilt, LIMITS.maxTilt);
     this.tiltZ = clamp(tiltZ, -LIMITS.maxTilt, LIMITS.maxTilt);
-    this.lastDevice = device;
+    this.moved(device);
   }
 
   addTilt(dX: number, dZ: number, device: DeviceName): void {
@@ -112,7 +126,7 @@ export class PanControl {
       clamp(o[1], LIMITS.offsetMin[1], LIMITS.offsetMax[1]),
       clamp(o[2], LIMITS.offsetMin[2], LIMITS.offsetMax[2]),
     ];
-    this.lastDevice = device;
+    this.moved(device);
   }
 
   addOffset(d: Vec3, device: DeviceName): void {
@@ -122,12 +136,12 @@ export class PanControl {
   setShake(amount: number, device: DeviceName): void {
     if (!Number.isFinite(amount)) return;
     this.shake = clamp(amount, 0, 1);
-    if (amount > 0) this.lastDevice = device;
+    if (amount > 0) this.moved(device);
   }
 
   setAbsolute(pose: Pose | null, device: DeviceName): void {
     this.absolute = pose;
-    if (pose) this.lastDevice = device;
+    if (pose) this.moved(device);
   }
 
   /**
@@ -136,8 +150,11 @@ export class PanControl {
    */
   holdTargets(tiltX: number, tiltZ: number, offset: Vec3): void {
     const device = this.lastDevice;
+    const movers = this.takeMovers(); // holding still is no one's move
     this.setTilt(tiltX, tiltZ, device);
     this.setOffset(offset, device);
+    this.movers.clear();
+    for (const m of movers) this.movers.add(m);
   }
 
   /** Back to the pan resting level on the counter. */

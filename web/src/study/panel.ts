@@ -8,7 +8,7 @@ import type { Volumes } from '../wasm/chahan';
 import { download, h } from '../ui/dom';
 import { panels, releaseFocus, trapTab } from '../ui/panels';
 import { describePlating, type PlatingReport } from './plating';
-import { QUESTIONS, SCALE_ANCHORS, StudySession, TASKS, type StudyContext } from './session';
+import { QUESTIONS, SCALE_ANCHORS, StudySession, TASKS, taskAttempted, taskNeedsSpill, type StudyContext } from './session';
 
 export interface StudyHost {
   /** Switch the simulation to a condition's model (fresh rice). */
@@ -19,6 +19,8 @@ export interface StudyHost {
   /** The plating lesson's measure of the plate now (share served, counter, pile); optional. */
   plating?(): PlatingReport | null;
   context(): StudyContext;
+  /** The devices that moved the pan since the last call (PanControl.takeMovers). */
+  movers?(): string[];
   /** The text shown, mirrored into VR; null when the study panel is closed. */
   mirror(view: StudyMirror | null): void;
 }
@@ -34,6 +36,13 @@ export interface StudyMirror {
 const THESIS = findModel({ code: Model.Thesis })!.label;
 const LATTICE_ONLY = findModel({ code: Model.LatticeOnly })!.label;
 
+/**
+ * Models that cannot spill: reference [14]'s lattice-only model keeps the rice on the pan's
+ * lattice (no spill, toss or particle stage: crates/chahan/src/base/params.rs, Model::stages).
+ * Its spill and overall tasks say so and are recorded as 'model-cannot-spill'.
+ */
+export const MODELS_THAT_CANNOT_SPILL: readonly string[] = [LATTICE_ONLY];
+
 export const CONDITION_ORDERS: Record<string, string[]> = {
   'thesis → lattice-only': [THESIS, LATTICE_ONLY],
   'lattice-only → thesis': [LATTICE_ONLY, THESIS],
@@ -47,8 +56,10 @@ export class StudyPanel {
   private currentCondition = -1;
   /** The live plating readout on the serving task's screen (null on other screens). */
   private platingLine: HTMLElement | null = null;
-  /** Score highlighted by the VR thumbstick. */
-  vrScore = 4;
+  /** Score highlighted by the VR thumbstick; 0: none yet (a question opens with nothing chosen). */
+  vrScore = 0;
+  /** The refusal line of a task screen ("Done" before anything was tried), or null. */
+  private refusedLine: HTMLElement | null = null;
   /** The screen shown is a modal dialog (setup, question, the end): Tab stays inside it. */
   private modal = false;
 
@@ -96,14 +107,15 @@ export class StudyPanel {
    * puts it top right); `modal` screens (setup, questions, the end) are dialogs over the scene,
    * the task screens sit at the top, clear of the HUD and the settings, so the pan stays in view.
    */
-  private render(modal: boolean, ...children: (Node | string)[]): void {
+  private render(modal: boolean, ...children: (Node | string | null)[]): void {
     this.platingLine = null;
+    this.refusedLine = null;
     this.modal = modal;
     this.root.classList.toggle('task', !modal);
     if (modal) this.root.setAttribute('aria-modal', 'true');
     else this.root.removeAttribute('aria-modal');
     this.root.replaceChildren(
-      ...children,
+      ...children.filter((c): c is Node | string => c !== null),
       h('button', { type: 'button', class: 'close', 'data-testid': 'study-close', title: 'Close the study', 'aria-label': 'Close the study', onclick: () => this.close() }, '×'),
     );
     if (this.root.hidden) panels().opened(this);
@@ -121,9 +133,15 @@ export class StudyPanel {
         return;
       }
       const models = CONDITION_ORDERS[order.value] ?? ['thesis'];
-      this.session = new StudySession(pid, models.map((model) => ({ model })));
+      this.session = new StudySession(pid, models.map((model) => ({ model, canSpill: !MODELS_THAT_CANNOT_SPILL.includes(model) })));
       this.currentCondition = -1;
       this.show();
+    });
+    // Enter in the ID field submits it (as in a form).
+    id.addEventListener('keydown', (e) => {
+      if (e.key !== 'Enter' || e.isComposing) return;
+      e.preventDefault();
+      start.click();
     });
     this.render(
       true,
@@ -152,20 +170,31 @@ export class StudyPanel {
         this.host.resetRice();
       }
       s.beginTask(this.host.context());
+      this.host.movers?.(); // from now on: what moves the pan in this task
       const t = TASKS[step.task];
       const label = step.task === 'free-play' ? 'Next' : 'Done';
       const btn = h('button', { type: 'button', 'data-testid': 'study-next' }, label);
       btn.addEventListener('click', () => this.primary());
-      this.render(false, progress, h('h2', {}, t.en), h('p', { class: 'ja' }, t.ja), h('p', {}, t.detail), h('p', { class: 'hint' }, `Condition ${step.condition + 1}`), btn);
-      if (step.task === 'overall' && this.host.plating) {
+      const cannot = taskNeedsSpill(step.task) && !s.canSpill;
+      const model = s.condition(step.condition).model;
+      // Tasks that ask for a spill: a model that cannot spill says so; others can be skipped (and are recorded so).
+      const note = cannot
+        ? h('p', { class: 'note', 'data-testid': 'study-cannot-spill' }, `This model (${model}: the model of reference [14]) keeps the rice in the pan: it cannot spill, toss or serve. Move the pan to see how the rice moves, then press Done; the task is recorded as not possible with this model.`)
+        : null;
+      const skip = taskNeedsSpill(step.task) && !cannot ? h('button', { type: 'button', 'data-testid': 'study-skip', class: 'secondary' }, 'Skip task') : null;
+      skip?.addEventListener('click', () => this.endTask('skipped'));
+      const refused = h('p', { class: 'note', 'data-testid': 'study-refused', role: 'status' });
+      this.render(false, progress, h('h2', {}, t.en), h('p', { class: 'ja' }, t.ja), h('p', {}, t.detail), note, h('p', { class: 'hint' }, `Condition ${step.condition + 1}`), refused, h('div', { class: 'actions' }, btn, skip));
+      this.refusedLine = refused;
+      if (step.task === 'overall' && this.host.plating && !cannot) {
         // The plating lesson: the serving task shows how much is served and how the pile stands.
         const line = h('p', { class: 'hint', 'data-testid': 'plating-report', 'aria-live': 'off' }, '–');
-        btn.before(line);
+        refused.before(line);
         this.platingLine = line;
         this.update();
       }
       this.focusFirst('[data-testid=study-next]');
-      this.host.mirror({ title: `${t.en}\n${t.ja}`, body: `${t.detail}\n\nPress A/X when done.`, question: false });
+      this.host.mirror({ title: `${t.en}\n${t.ja}`, body: `${t.detail}${note ? `\n\n${note.textContent}` : ''}\n\nPress A/X when done.`, question: false });
     } else if (step.kind === 'question') {
       const q = QUESTIONS[step.question]!;
       const scale = h('div', { class: 'scale' });
@@ -175,9 +204,14 @@ export class StudyPanel {
         b.addEventListener('click', () => this.answer(score));
         scale.append(b);
       }
-      this.vrScore = 4;
-      this.render(true, progress, h('h2', {}, q.en), h('p', { class: 'ja' }, q.ja), h('p', { class: 'hint' }, 'Keys 1–7 answer.'), scale);
-      this.focusFirst('[data-testid=score-4]');
+      this.vrScore = 0;
+      // Nothing chosen and no score button focused (Enter would answer it): the focus is on the
+      // question itself; Tab reaches the scores, keys 1–7 answer.
+      const heading = h('h2', { id: 'study-question', tabindex: '-1' }, q.en);
+      scale.setAttribute('role', 'group');
+      scale.setAttribute('aria-labelledby', 'study-question');
+      this.render(true, progress, heading, h('p', { class: 'ja' }, q.ja), h('p', { class: 'hint' }, 'Keys 1–7 answer (or Tab to a score). Nothing is chosen until you answer.'), scale);
+      heading.focus();
       this.mirrorQuestion();
     } else {
       const csv = s.toCSV();
@@ -203,7 +237,8 @@ export class StudyPanel {
     if (!s || s.step.kind !== 'question') return;
     const q = QUESTIONS[s.step.question]!;
     const anchors = SCALE_ANCHORS.map((a) => `${a.score} = ${a.en} / ${a.ja}`).join('\n');
-    this.host.mirror({ title: `${q.en}\n${q.ja}`, body: `${anchors}\n\nScore: ${'○'.repeat(this.vrScore - 1)}●${'○'.repeat(7 - this.vrScore)}  ${this.vrScore}\nStick ←/→ to choose, A/X to answer.`, question: true });
+    const dots = this.vrScore > 0 ? `${'○'.repeat(this.vrScore - 1)}●${'○'.repeat(7 - this.vrScore)}  ${this.vrScore}` : `${'○'.repeat(7)}  (none chosen)`;
+    this.host.mirror({ title: `${q.en}\n${q.ja}`, body: `${anchors}\n\nScore: ${dots}\nStick ←/→ to choose, A/X to answer.`, question: true });
   }
 
   /** Refreshes the live plating readout (the app calls this with the HUD, a few times a second). */
@@ -224,17 +259,36 @@ export class StudyPanel {
     if (!s) return;
     const step = s.step;
     if (step.kind === 'task') {
-      s.endTask(this.host.volumes(), step.task === 'overall' ? (this.host.plating?.() ?? null) : null);
-      this.show();
+      this.endTask('done');
     } else if (step.kind === 'question') {
-      this.answer(this.vrScore);
+      if (this.vrScore > 0) this.answer(this.vrScore); // nothing chosen yet: A/X answers nothing
     }
   }
 
-  /** VR thumbstick: move the highlighted score. */
+  /**
+   * Ends the task as done (only when it was tried, or the model cannot spill) or skipped; a
+   * "Done" with nothing tried is refused with a line saying why.
+   */
+  private endTask(status: 'done' | 'skipped'): void {
+    const s = this.session;
+    const step = s?.step;
+    if (!s || step?.kind !== 'task') return;
+    const v = this.host.volumes();
+    if (status === 'done' && s.canSpill && !taskAttempted(step.task, v)) {
+      const why = 'Nothing has left the pan yet: tilt it over the plate to try the task, or press Skip task to record it as skipped.';
+      if (this.refusedLine) this.refusedLine.textContent = why;
+      const t = TASKS[step.task];
+      this.host.mirror({ title: `${t.en}\n${t.ja}`, body: `${t.detail}\n\n${why}`, question: false });
+      return;
+    }
+    s.endTask(v, step.task === 'overall' ? (this.host.plating?.() ?? null) : null, this.host.movers?.() ?? [], status);
+    this.show();
+  }
+
+  /** VR thumbstick: move the highlighted score (the first nudge from none picks the middle, 4). */
   nudgeScore(delta: number): void {
     if (this.session?.step.kind !== 'question') return;
-    this.vrScore = Math.max(1, Math.min(7, this.vrScore + delta));
+    this.vrScore = this.vrScore === 0 ? 4 : Math.max(1, Math.min(7, this.vrScore + delta));
     this.mirrorQuestion();
   }
 

@@ -52,12 +52,39 @@ export const TASKS: Record<TaskId, { en: string; ja: string; detail: string }> =
 export interface StudyCondition {
   /** Model name as in the GUI: "thesis", "lattice-only [14]", ... */
   model: string;
+  /**
+   * Whether this model can spill rice out of the pan (default true). Reference [14]'s
+   * lattice-only model cannot: it runs no spill, toss or particle stage
+   * (crates/chahan/src/base/params.rs, Model::stages), so the rice stays on the pan's lattice.
+   */
+  canSpill?: boolean;
+}
+
+/** How a task ended: tried and done, skipped by the experimenter, or not possible with this model. */
+export type TaskStatus = 'done' | 'skipped' | 'model-cannot-spill';
+
+/**
+ * Rice that must have left the pan (m³, 1 mL) before "Done" ends the spill or overall task: a
+ * task ends only when it was tried (or is skipped, and recorded so).
+ */
+export const ATTEMPT_MIN_M3 = 1e-6;
+
+/** Whether `task` was tried, judged by the volumes: free play always; spill/overall once rice left the pan. */
+export function taskAttempted(task: TaskId, v: Volumes): boolean {
+  if (task === 'free-play') return true;
+  return v.initial - v.pan >= ATTEMPT_MIN_M3;
+}
+
+/** Whether `task` asks for rice to leave the pan (what a model that cannot spill cannot do). */
+export function taskNeedsSpill(task: TaskId): boolean {
+  return task !== 'free-play';
 }
 
 export interface StudyContext {
   lattice: string;
   latticePoints: number;
-  device: string;
+  /** Unused by the CSV (input_device is the devices that moved the pan during the tasks). */
+  device?: string;
 }
 
 interface TaskRecord {
@@ -66,6 +93,9 @@ interface TaskRecord {
   volumes: Volumes | null;
   /** The plating lesson's measure of the plate at the end of the task (issue 10), if taken. */
   plating?: PlatingReport | null;
+  status?: TaskStatus;
+  /** The devices that moved the pan during the task, in the order they first did. */
+  devices?: string[];
 }
 
 interface Answer {
@@ -133,15 +163,31 @@ export class StudySession {
     rec.tasks[s.task] = { startedAt: this.now(), endedAt: Number.NaN, volumes: null };
   }
 
-  /** Ends the current task with the volumes at that moment and moves on. */
-  endTask(volumes: Volumes, plating: PlatingReport | null = null): void {
+  /** Whether the current task's model can spill (what the spill and overall tasks ask for). */
+  get canSpill(): boolean {
+    const s = this.step;
+    return s.kind === 'done' || this.records[s.condition]!.condition.canSpill !== false;
+  }
+
+  /**
+   * Ends the current task with the volumes at that moment and moves on, as `status`: 'done'
+   * only when the task was tried (taskAttempted; free play always), else it throws, and a model
+   * that cannot spill records the spill and overall tasks as 'model-cannot-spill' instead.
+   * `devices`: what moved the pan during the task.
+   */
+  endTask(volumes: Volumes, plating: PlatingReport | null = null, devices: readonly string[] = [], status: 'done' | 'skipped' = 'done'): void {
     const s = this.step;
     if (s.kind !== 'task') throw new Error('not at a task');
     const t = this.records[s.condition]!.tasks[s.task];
     if (!t) throw new Error('endTask before beginTask');
+    let st: TaskStatus = status;
+    if (status === 'done' && taskNeedsSpill(s.task) && !this.canSpill) st = 'model-cannot-spill';
+    else if (status === 'done' && !taskAttempted(s.task, volumes)) throw new Error('the task was not tried: nothing left the pan (skip it instead)');
     t.endedAt = this.now();
     t.volumes = { ...volumes };
     t.plating = plating ? { ...plating } : null;
+    t.status = st;
+    t.devices = [...devices];
     this.advance();
   }
 
@@ -167,6 +213,8 @@ export class StudySession {
       'overall_plate_ml', 'overall_counter_ml', 'overall_air_ml', 'overall_pan_ml',
       // The plating lesson (serve onto the plate), measured when the overall task ends.
       'overall_served_share', 'overall_pile_height_mm', 'overall_pile_footprint_cm2', 'overall_pile_diameter_mm',
+      // How each task ended (done / skipped / model-cannot-spill), and whether the model can spill.
+      'free_play_status', 'spill_status', 'overall_status', 'model_can_spill',
     ];
     const rows = [header];
     const iso = (t: number) => (Number.isFinite(t) ? new Date(t).toISOString() : '');
@@ -175,10 +223,12 @@ export class StudySession {
     this.records.forEach((rec, c) => {
       const sp = rec.tasks.spill;
       const ov = rec.tasks.overall;
+      // The devices that moved the pan in this condition's tasks ('none' when none did).
+      const devices = [...new Set(TASK_ORDER.flatMap((k) => rec.tasks[k]?.devices ?? []))];
       for (const a of rec.answers) {
         rows.push([
           this.participantId, iso(this.startedAt), String(c + 1), rec.condition.model, rec.context?.lattice ?? '',
-          String(rec.context?.latticePoints ?? ''), rec.context?.device ?? '',
+          String(rec.context?.latticePoints ?? ''), devices.length > 0 ? devices.join('+') : 'none',
           a.question.id, a.question.en, a.question.ja, String(a.score), iso(a.shownAt), iso(a.answeredAt),
           ((a.answeredAt - a.shownAt) / 1000).toFixed(3),
           dur(rec.tasks['free-play']), dur(sp), dur(ov),
@@ -189,6 +239,8 @@ export class StudySession {
           ov?.plating ? (ov.plating.pileHeightM * 1e3).toFixed(2) : '',
           ov?.plating ? (ov.plating.footprintM2 * 1e4).toFixed(2) : '',
           ov?.plating ? (ov.plating.footprintDiameterM * 1e3).toFixed(1) : '',
+          rec.tasks['free-play']?.status ?? '', sp?.status ?? '', ov?.status ?? '',
+          rec.condition.canSpill === false ? 'no' : 'yes',
         ]);
       }
     });
