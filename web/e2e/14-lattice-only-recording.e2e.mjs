@@ -34,13 +34,16 @@ export async function run(ctx) {
   });
   assert((await model()) === 'thesis', 'switched to the thesis model before the replay');
   await page.setInputFiles('[data-testid=recording-file]', file);
+  await waitUntil(page, () => /replaying/.test(document.querySelector('[data-testid=status]').textContent), null, 30_000, 'the replay to start');
+  const during = await model();
   await waitUntil(page, () => window.__chahan.lastReplay !== null, null, 200_000, 'the replay to finish');
   const r = await page.evaluate((recording) => {
     const a = window.__chahan;
     const expected = a.module.replay(recording, { container: 0, latticeKind: 0, latticeParam: 10, model: 2, seed: a.settings.seed, volumeM3: a.settings.riceML / 1e6 }, 120);
     return { model: a.settings.model, label: a.primary.label, live: a.lastReplay.volumes, steps: a.lastReplay.steps, expected };
   }, text);
-  assert(r.model === 'lattice-only [14]' && r.label === 'lattice-only', `the replay ran in lattice-only (settings ${r.model}, world ${r.label})`);
+  assert(during === 'lattice-only [14]' && r.label === 'lattice-only', `the replay ran in lattice-only (settings during it ${during}, world ${r.label})`);
+  assert(r.model === 'thesis', `after it the settings are the user's again (${r.model}; e2e/19-replay-settings)`);
   assert(r.steps === r.expected.steps, `the replay took chahan replay's ${r.expected.steps} steps (${r.steps})`);
   for (const k of ['pan', 'air', 'plate', 'counter']) {
     assert(Object.is(r.live[k], r.expected.volumes[k]), `the live replay ends with lattice-only's bits: ${k} ${r.live[k]} vs ${r.expected.volumes[k]}`);

@@ -36,6 +36,7 @@ import { debugState, xrGeometry, type DebugState } from './app/debug-hooks';
 import { Devices } from './app/devices';
 import { Stepping } from './app/stepping';
 import { startReplay, toggleRecording } from './app/recording-control';
+import { sceneSettingsOf, type SceneSettings } from './recording/scene';
 import { XrSession } from './app/xr-session';
 import { buildButtons, buildStudyPanel, updateHud, type FrameStats } from './app/hud-control';
 
@@ -81,6 +82,16 @@ export class App {
   private signature = '';
   /** Adaptive drawing quality (never the simulation's lattice). */
   readonly quality: AdaptiveQuality;
+  /**
+   * The user's scene settings while a replay runs in its recording's scene (app/recording-control
+   * sets it); put back into the settings when the replay ends. null: the settings are the user's.
+   */
+  userScene: SceneSettings | null = null;
+  /**
+   * The world still runs a finished replay's scene (its rice where the recording left it) while
+   * the settings are the user's again: the next refill rebuilds the user's scene.
+   */
+  private inRecordingScene = false;
 
   constructor(
     readonly module: ChahanModule,
@@ -140,6 +151,9 @@ export class App {
 
   /** Re-creates the simulation(s) for the current settings (lattice, model, compare...). */
   rebuild(): void {
+    // A scene built from the settings is the user's (a change in the panel during a replay too).
+    this.userScene = null;
+    this.inRecordingScene = false;
     const s = this.settings;
     const signature = JSON.stringify([s.lattice, s.model, s.container, s.compare, s.riceML, s.seed]);
     if (signature === this.signature && this.worlds.length > 0) {
@@ -194,7 +208,32 @@ export class App {
     for (const w of this.worlds) recompileMaterials(w);
   }
 
+  /** The user's scene settings now (a copy; see recording-control's startReplay). */
+  currentUserScene(): SceneSettings {
+    return sceneSettingsOf(this.settings);
+  }
+
+  /**
+   * A replay ended: the settings (and the panel) are the user's again, as they were before it;
+   * the world keeps the replay's last state in the recording's scene until the next refill.
+   */
+  replayFinished(): void {
+    if (!this.userScene) return;
+    Object.assign(this.settings, this.userScene);
+    this.userScene = null;
+    this.inRecordingScene = true;
+    this.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
+  }
+
+  /** Fresh rice, the pan levelled; in the user's scene again when a recording's was running. */
   resetRice(): void {
+    if (this.userScene || this.inRecordingScene) {
+      if (this.userScene) Object.assign(this.settings, this.userScene);
+      this.signature = ''; // the recording's scene: a new world for the user's settings
+      this.rebuild();
+      this.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
+      return;
+    }
     for (const w of this.worlds) {
       w.sim.reset(this.settings.seed);
       w.sim.heapMound(MOUND_RADIUS_M);
@@ -246,7 +285,7 @@ export class App {
       this.platingAt = time;
       this.study.update();
     }
-    updateHud(this.hud, this.worlds, this.stepping, this.control, st, time);
+    updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene);
     this.stage.render(presenting ? [this.primary.scene] : this.worlds.map((w) => w.scene));
   }
 

@@ -107,15 +107,18 @@ export interface FrameStats {
 }
 
 /** The HUD's line for the frame at `now` (ms): volumes, timing, model, device, replay/recording. */
-export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping, control: PanControl, stats: FrameStats, now: number): void {
+export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping, control: PanControl, stats: FrameStats, now: number, afterRecording = false): void {
   const w = worlds[0]!;
   const v: Volumes = w.sim.volumes();
   const r = stepping.replay;
+  // A replay runs in its recording's scene (serving, lattice, model...), not the user's: said so.
   const status = r
-    ? `▶ replaying ${r.name} (${(r.k * SIM_DT).toFixed(1)} / ${r.recording.duration.toFixed(1)} s)`
+    ? `▶ replaying ${r.name}, playing in the recording's scene (${(r.k * SIM_DT).toFixed(1)} / ${r.recording.duration.toFixed(1)} s)`
     : stepping.recorder
       ? `● recording (${stepping.recorder.duration.toFixed(1)} s)`
-      : '';
+      : afterRecording
+        ? "still in the recording's scene: Backspace refills with your settings"
+        : '';
   hud.update(
     {
       volumes: v,

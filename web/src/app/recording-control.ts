@@ -8,7 +8,7 @@ import type { ChahanModule, ModelRecording } from '../wasm/chahan';
 import type { ToolKindCode } from '../input/tool-control';
 import type { PanDriver } from '../input/pan-driver';
 import { Recorder } from '../recording/recorder';
-import { settingsFromScene } from '../recording/scene';
+import { settingsFromScene, type SceneSettings } from '../recording/scene';
 import { LATTICE_PRESETS } from '../sim/presets';
 import { SIM_DT } from '../sim/stepper';
 import { download } from '../ui/dom';
@@ -28,6 +28,14 @@ export interface RecordingHost {
   rebuild(): void;
   applyParams(): void;
   resetRice(): void;
+  /**
+   * The user's own scene settings while the world runs a recording's scene (during a replay and
+   * after it ends, until the next refill or rebuild); null when the world is the user's. rebuild()
+   * clears it: a scene built from the settings is the user's.
+   */
+  userScene: SceneSettings | null;
+  /** The user's scene settings now (a copy). */
+  currentUserScene(): SceneSettings;
 }
 
 /** Starts recording, or stops and downloads the file; returns the button's new label. */
@@ -73,8 +81,12 @@ export function startReplay(app: RecordingHost, text: string, name: string): voi
   // the tool taken up at its first pose, stepped at the file's poses. So the app shows the run
   // the CLI computes, bit for bit (e2e/08-replay).
   const { settings, notes } = settingsFromScene(rec.scene, LATTICE_PRESETS, 1 / SIM_DT);
+  // The user's settings are put back when the replay ends (App.replayFinished), and a refill then
+  // gives the user's scene: kept from before the first of replays that follow one another.
+  const user = app.userScene ?? app.currentUserScene();
   Object.assign(app.settings, settings);
   app.rebuild();
+  app.userScene = user;
   app.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
   const first = rec.poseAt(0);
   const firstTool = rec.toolPoseAt(0);

@@ -34,6 +34,8 @@ export interface SteppingHost {
   readonly toolControl: ToolControl;
   readonly tossLesson: TossLessonPanel | undefined;
   showError(message: string): void;
+  /** A replay ran to its end (after its last step): the App puts the user's settings back. */
+  replayFinished?(): void;
 }
 
 export class Stepping {
@@ -90,7 +92,10 @@ export class Stepping {
         else if (toolControl.kind !== 0) w.sim.setToolPose(tool);
       }
       for (const w of worlds) w.sim.step(h, pose);
-      if (finished) this.lastReplay = { ...finished, volumes: worlds[0]!.sim.volumes() };
+      if (finished) {
+        this.lastReplay = { ...finished, volumes: worlds[0]!.sim.volumes() };
+        this.host.replayFinished?.();
+      }
     } catch (e) {
       // Should not happen (inputs are filtered); stop stepping rather than spam errors.
       this.error = (e as Error).message;

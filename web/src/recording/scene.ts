@@ -55,3 +55,12 @@ export function settingsFromScene(scene: unknown, presets: readonly LatticePrese
   if (typeof s.hz === 'number' && s.hz !== stepHz) notes.push(`recorded at ${s.hz} Hz, replayed at ${stepHz} Hz`);
   return { settings, notes };
 }
+
+/** The settings a recording's scene replaces (settingsFromScene's fields), to put back after it. */
+export type SceneSettings = Pick<Settings, 'lattice' | 'model' | 'container' | 'compare' | 'reposeDeg' | 'muStatic' | 'muKinetic' | 'seed' | 'riceML'>;
+
+/** A copy of the scene fields of `s` (the user's, before a replay replaces them). */
+export function sceneSettingsOf(s: Settings): SceneSettings {
+  const { lattice, model, container, compare, reposeDeg, muStatic, muKinetic, seed, riceML } = s;
+  return { lattice, model, container, compare, reposeDeg, muStatic, muKinetic, seed, riceML };
+}
