@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { describePlating, PILE_COVER_MIN_M, platingReport } from '../src/study/plating';
+import { comparePlating, describePlating, PILE_COVER_MIN_M, platingAdvice, platingReport } from '../src/study/plating';
 
 const vol = (plate: number, counter: number) => ({ initial: 8e-4, pan: 8e-4 - plate - counter, air: 0, plate, counter, tool: 0 });
 
@@ -36,5 +36,22 @@ describe('platingReport', () => {
     expect(text).toContain('50 % served (400 mL)');
     expect(text).toContain('10 mL on the counter');
     expect(text).toContain('3.0 cm high');
+  });
+});
+
+describe('plating advice (issue item 8)', () => {
+  const report = (plate: number, counter: number, pileHeightM = 0.03) => ({ ...platingReport(vol(plate, counter), [], 1e-4), pileHeightM, footprintDiameterM: 0.12 });
+  it('one piece of advice from the plate: lost first, then serve more, then spread, else keep; none before anything left the pan', () => {
+    expect(platingAdvice(report(0, 0), 8e-4)).toBeNull();
+    expect(platingAdvice(report(5e-4, 1e-4), 8e-4)!.key).toBe('less-lost');
+    expect(platingAdvice(report(5e-4, 1e-4), 8e-4)!.text).toContain('100 mL');
+    expect(platingAdvice(report(3e-4, 1e-5), 8e-4)!.key).toBe('serve-more');
+    expect(platingAdvice(report(7.5e-4, 1e-5, 0.08), 8e-4)!.key).toBe('spread');
+    expect(platingAdvice(report(7.5e-4, 1e-5), 8e-4)!.key).toBe('keep');
+  });
+  it('compares a try with the last one', () => {
+    const c = comparePlating(report(3.7e-4, 2e-5), report(4.2e-4, 2e-5));
+    expect(c).toContain('Last try: 46 % served, 20 mL lost');
+    expect(c).toContain('this try: 53 % served (+7 points), 20 mL lost (same)');
   });
 });

@@ -1,12 +1,32 @@
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { CHEF, LESSON_TOSSES, TOSS_START_FRACTION, TossLesson, airTop } from '../src/study/toss-lesson';
+import { CHEF, compareTossTries, LESSON_TOSSES, TOSS_START_FRACTION, TossLesson, airTop, tossAdvice } from '../src/study/toss-lesson';
 import { PanControl } from '../src/input/pan-control';
 import { PanDriver } from '../src/input/pan-driver';
 import { loadChahan } from './wasm-module';
 
 const vol = (air: number, counter = 0) => ({ initial: 1, pan: 1 - air - counter, air, plate: 0, counter });
+
+describe('toss lesson advice (issue item 8)', () => {
+  const chef = { tosses: 10, ...CHEF };
+  it('says the one thing furthest from the chef, lost rice first, and keep when all are near', () => {
+    expect(tossAdvice({ ...chef, fractionLost: 0.05, frequencyHz: 1 }).key).toBe('less-lost');
+    const slow = tossAdvice({ ...chef, frequencyHz: 1.2 });
+    expect(slow.key).toBe('faster');
+    expect(slow.text).toContain('1.20 Hz');
+    expect(tossAdvice({ ...chef, flightHeightM: 0.02 }).key).toBe('higher');
+    expect(tossAdvice({ ...chef, flightHeightM: 0.3 }).key).toBe('lower');
+    expect(tossAdvice({ ...chef, fractionTossed: 0.3 }).key).toBe('more-rice');
+    expect(tossAdvice({ ...chef, fractionTossed: 0.95 }).key).toBe('keep'); // more than the chef is no fault
+    expect(tossAdvice(chef).key).toBe('keep');
+  });
+  it('compares a try with the last: ✓ where it came closer to the chef', () => {
+    const c = compareTossTries({ ...chef, frequencyHz: 1, fractionLost: 0.02 }, { ...chef, frequencyHz: 2, fractionLost: 0.03 });
+    expect(c[0]).toEqual({ name: 'toss frequency', last: '1.00 Hz', now: '2.00 Hz', better: true });
+    expect(c[3]!.better).toBe(false);
+  });
+});
 
 describe('toss lesson', () => {
   it('counts ten tosses and reports frequency, fraction, height and loss', () => {

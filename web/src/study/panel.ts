@@ -7,7 +7,7 @@ import { findModel, Model } from '../wasm/abi';
 import type { Volumes } from '../wasm/chahan';
 import { download, h } from '../ui/dom';
 import { panels, releaseFocus, trapTab } from '../ui/panels';
-import { describePlating, type PlatingReport } from './plating';
+import { comparePlating, describePlating, platingAdvice, type PlatingReport } from './plating';
 import { QUESTIONS, SCALE_ANCHORS, StudySession, TASKS, taskAttempted, taskNeedsSpill, type StudyContext } from './session';
 
 export interface StudyHost {
@@ -60,6 +60,10 @@ export class StudyPanel {
   vrScore = 0;
   /** The refusal line of a task screen ("Done" before anything was tried), or null. */
   private refusedLine: HTMLElement | null = null;
+  /** The plating lesson's advice and last-try lines (serving task), and the last try's plate. */
+  private adviceLine: HTMLElement | null = null;
+  private compareLine: HTMLElement | null = null;
+  private lastPlating: PlatingReport | null = null;
   /** The screen shown is a modal dialog (setup, question, the end): Tab stays inside it. */
   private modal = false;
 
@@ -109,6 +113,8 @@ export class StudyPanel {
    */
   private render(modal: boolean, ...children: (Node | string | null)[]): void {
     this.platingLine = null;
+    this.adviceLine = null;
+    this.compareLine = null;
     this.refusedLine = null;
     this.modal = modal;
     this.root.classList.toggle('task', !modal);
@@ -187,10 +193,20 @@ export class StudyPanel {
       this.render(false, progress, h('h2', {}, t.en), h('p', { class: 'ja' }, t.ja), h('p', {}, t.detail), note, h('p', { class: 'hint' }, `Condition ${step.condition + 1}`), refused, h('div', { class: 'actions' }, btn, skip));
       this.refusedLine = refused;
       if (step.task === 'overall' && this.host.plating && !cannot) {
-        // The plating lesson: the serving task shows how much is served and how the pile stands.
+        // The plating lesson: the serving task shows how much is served and how the pile stands,
+        // one piece of advice once the rice has landed, and "Try again" (fresh rice; the next
+        // try is shown beside this one; the CSV counts the tries and keeps the last).
         const line = h('p', { class: 'hint', 'data-testid': 'plating-report', 'aria-live': 'off' }, '–');
-        refused.before(line);
+        const advice = h('p', { class: 'advice', 'data-testid': 'plating-advice' });
+        const compare = h('p', { class: 'hint', 'data-testid': 'plating-compare' });
+        refused.before(line, advice, compare);
+        const retry = h('button', { type: 'button', 'data-testid': 'study-retry', class: 'secondary' }, 'Try again');
+        retry.addEventListener('click', () => this.retry());
+        btn.after(retry);
         this.platingLine = line;
+        this.adviceLine = advice;
+        this.compareLine = compare;
+        this.lastPlating = null;
         this.update();
       }
       this.focusFirst('[data-testid=study-next]');
@@ -251,6 +267,37 @@ export class StudyPanel {
     el.dataset.footprintM2 = String(r.footprintM2);
     const text = `Plating: ${describePlating(r)}`;
     if (el.textContent !== text) el.textContent = text;
+    // Advice once the rice has landed (nothing in the air), from this try's own figures.
+    const v = this.host.volumes();
+    const a = v.air === 0 ? platingAdvice(r, v.initial) : null;
+    const adv = this.adviceLine;
+    if (adv && a) {
+      const t = `Advice: ${a.text}`;
+      if (adv.textContent !== t) adv.textContent = t;
+      adv.dataset.key = a.key;
+    }
+    const cmp = this.compareLine;
+    if (cmp && this.lastPlating) {
+      const t = comparePlating(this.lastPlating, r);
+      if (cmp.textContent !== t) cmp.textContent = t;
+    }
+  }
+
+  /** The serving task's "Try again": keeps this try's plate for the comparison, fresh rice. */
+  private retry(): void {
+    const s = this.session;
+    if (s?.step.kind !== 'task' || s.step.task !== 'overall') return;
+    const r = this.host.plating?.() ?? null;
+    if (!r || r.servedM3 + r.counterM3 < 1e-6) {
+      if (this.refusedLine) this.refusedLine.textContent = 'Serve first: Try again compares the next try with this one.';
+      return;
+    }
+    this.lastPlating = r;
+    s.noteRetry();
+    this.host.resetRice();
+    if (this.refusedLine) this.refusedLine.textContent = '';
+    if (this.adviceLine) this.adviceLine.textContent = '';
+    this.update();
   }
 
   /** Next/Done for tasks, or confirm the highlighted score (VR A/X button). */

@@ -96,6 +96,8 @@ interface TaskRecord {
   status?: TaskStatus;
   /** The devices that moved the pan during the task, in the order they first did. */
   devices?: string[];
+  /** Tries of the task ("Try again" on the serving task starts another; the volumes are the last's). */
+  tries?: number;
 }
 
 interface Answer {
@@ -163,6 +165,15 @@ export class StudySession {
     rec.tasks[s.task] = { startedAt: this.now(), endedAt: Number.NaN, volumes: null };
   }
 
+  /** "Try again" on the current task: one more try (the volumes recorded are the last try's). */
+  noteRetry(): void {
+    const s = this.step;
+    if (s.kind !== 'task') throw new Error('not at a task');
+    const t = this.records[s.condition]!.tasks[s.task];
+    if (!t) throw new Error('noteRetry before beginTask');
+    t.tries = (t.tries ?? 1) + 1;
+  }
+
   /** Whether the current task's model can spill (what the spill and overall tasks ask for). */
   get canSpill(): boolean {
     const s = this.step;
@@ -215,6 +226,8 @@ export class StudySession {
       'overall_served_share', 'overall_pile_height_mm', 'overall_pile_footprint_cm2', 'overall_pile_diameter_mm',
       // How each task ended (done / skipped / model-cannot-spill), and whether the model can spill.
       'free_play_status', 'spill_status', 'overall_status', 'model_can_spill',
+      // Tries of the serving task (the plating lesson's "Try again"; its volumes are the last try's).
+      'overall_tries',
     ];
     const rows = [header];
     const iso = (t: number) => (Number.isFinite(t) ? new Date(t).toISOString() : '');
@@ -241,6 +254,7 @@ export class StudySession {
           ov?.plating ? (ov.plating.footprintDiameterM * 1e3).toFixed(1) : '',
           rec.tasks['free-play']?.status ?? '', sp?.status ?? '', ov?.status ?? '',
           rec.condition.canSpill === false ? 'no' : 'yes',
+          ov ? String(ov.tries ?? 1) : '',
         ]);
       }
     });

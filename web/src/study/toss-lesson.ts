@@ -97,6 +97,55 @@ export class TossLesson {
   }
 }
 
+/** Rice lost over the rim (share of the serving, the lesson's sum) above which losing less comes first. */
+export const LOST_ADVICE_FRACTION = 0.01;
+
+export interface TossAdvice {
+  /** Which figure it is about. */
+  key: 'less-lost' | 'faster' | 'slower' | 'more-rice' | 'higher' | 'lower' | 'keep';
+  text: string;
+}
+
+/**
+ * One concrete piece of advice from the learner's own figures beside the chef's: rice lost over
+ * the rim first (more than LOST_ADVICE_FRACTION of the serving), else the figure furthest from
+ * the chef's (by ratio: frequency, fraction tossed, flight height), within ±20 % it says keep.
+ */
+export function tossAdvice(s: LessonSummary): TossAdvice {
+  const pct = (x: number) => `${(100 * x).toFixed(0)} %`;
+  if (s.fractionLost > LOST_ADVICE_FRACTION) {
+    return { key: 'less-lost', text: `Less lost: ${(100 * s.fractionLost).toFixed(1)} % of the rice left the pan (the chef loses none). Toss smaller: a shorter flick keeps the rice over the pan.` };
+  }
+  const ratio = (you: number, chef: number) => (you > 0 && chef > 0 ? Math.log(you / chef) : -Infinity);
+  const figures = [
+    { r: ratio(s.frequencyHz, CHEF.frequencyHz), low: 'faster', high: 'slower', you: `${s.frequencyHz.toFixed(2)} Hz`, chef: `${CHEF.frequencyHz.toFixed(2)} Hz`,
+      lowText: 'toss again as soon as the rice lands (T, Y or a flick, about 3 a second)', highText: 'let the rice land before the next toss' },
+    { r: ratio(s.fractionTossed, CHEF.fractionTossed), low: 'more-rice', high: 'more-rice', you: pct(s.fractionTossed), chef: pct(CHEF.fractionTossed),
+      lowText: 'a sharper flick lifts more of the serving at once', highText: '' },
+    { r: ratio(s.flightHeightM, CHEF.flightHeightM), low: 'higher', high: 'lower', you: `${(100 * s.flightHeightM).toFixed(1)} cm`, chef: `${(100 * CHEF.flightHeightM).toFixed(1)} cm`,
+      lowText: 'flick faster and lift the front of the pan', highText: 'a gentler flick keeps the rice close to the pan' },
+  ] as const;
+  const names: Record<string, string> = { faster: 'Faster', slower: 'Slower', 'more-rice': 'More of the rice', higher: 'Higher', lower: 'Lower' };
+  const what: Record<string, string> = { faster: 'you tossed at', slower: 'you tossed at', 'more-rice': 'you threw', higher: 'your rice flew', lower: 'your rice flew' };
+  // The fraction tossed can only fall short of the chef's (86 % is most of it): only its shortfall counts.
+  const worst = figures.filter((f) => f.r < 0 || f.low !== 'more-rice').sort((a, b) => Math.abs(b.r) - Math.abs(a.r))[0]!;
+  if (Math.abs(worst.r) <= Math.log(1.2)) return { key: 'keep', text: `Keep it so: your frequency, share tossed and height are within 20 % of the chef's.` };
+  const key = worst.r < 0 ? worst.low : worst.high;
+  const how = worst.r < 0 ? worst.lowText : worst.highText;
+  return { key, text: `${names[key]}: ${what[key]} ${worst.you}, the chef ${worst.chef}; ${how}.` };
+}
+
+/** The figures of the last try beside this one, for the "try again" comparison. */
+export function compareTossTries(last: LessonSummary, now: LessonSummary): { name: string; last: string; now: string; better: boolean }[] {
+  const near = (x: number, chef: number) => Math.abs(Math.log(Math.max(x, 1e-9) / chef));
+  return [
+    { name: 'toss frequency', last: `${last.frequencyHz.toFixed(2)} Hz`, now: `${now.frequencyHz.toFixed(2)} Hz`, better: near(now.frequencyHz, CHEF.frequencyHz) < near(last.frequencyHz, CHEF.frequencyHz) },
+    { name: 'fraction tossed', last: `${(100 * last.fractionTossed).toFixed(0)} %`, now: `${(100 * now.fractionTossed).toFixed(0)} %`, better: now.fractionTossed > last.fractionTossed },
+    { name: 'flight height', last: `${(100 * last.flightHeightM).toFixed(1)} cm`, now: `${(100 * now.flightHeightM).toFixed(1)} cm`, better: near(now.flightHeightM, CHEF.flightHeightM) < near(last.flightHeightM, CHEF.flightHeightM) },
+    { name: 'rice lost', last: `${(100 * last.fractionLost).toFixed(1)} %`, now: `${(100 * now.fractionLost).toFixed(1)} %`, better: now.fractionLost < last.fractionLost },
+  ];
+}
+
 /** Highest airborne grain above the pan's floor centre (world y), m, or null when none flies. */
 export function airTop(grains: Float32Array, count: number, panFloorY: number): number | null {
   if (count === 0) return null;
@@ -109,6 +158,8 @@ export function airTop(grains: Float32Array, count: number, panFloorY: number): 
 export class TossLessonPanel {
   readonly root: HTMLElement;
   lesson: TossLesson | null = null;
+  /** The summary of the try before this one (the "try again" comparison), or null. */
+  private lastTry: LessonSummary | null = null;
   private shown = -1;
 
   constructor(parent: HTMLElement) {
@@ -128,11 +179,24 @@ export class TossLessonPanel {
       this.close();
       return;
     }
+    this.lastTry = null;
+    this.start();
+    panels().opened(this);
+    this.root.focus({ preventScroll: true });
+  }
+
+  private start(): void {
     this.lesson = new TossLesson();
     this.shown = -1;
     this.root.hidden = false;
     this.render();
-    panels().opened(this);
+  }
+
+  /** "Try again": a fresh lesson, compared at its end with the one just finished. */
+  tryAgain(): void {
+    if (!this.lesson?.done) return;
+    this.lastTry = this.lesson.summary();
+    this.start();
     this.root.focus({ preventScroll: true });
   }
 
@@ -154,25 +218,35 @@ export class TossLessonPanel {
     // Last in Tab order (style.css puts it top right).
     const close = h('button', { type: 'button', class: 'close', 'data-testid': 'toss-lesson-close', title: 'Close the lesson', 'aria-label': 'Close the lesson', onclick: () => this.close() }, '×');
     if (!l.done) {
-      this.root.replaceChildren(h('h2', {}, 'Toss lesson'), h('p', {}, `Toss the rice ${LESSON_TOSSES} times (T, gamepad Y, or flick the controller/phone up).`), h('p', { 'data-testid': 'toss-count' }, `Tosses: ${l.tosses.length} / ${LESSON_TOSSES}`), close);
+      const again = this.lastTry ? h('p', { class: 'hint' }, 'Try again: at the end, this try is shown beside the last one.') : null;
+      const parts: (HTMLElement | null)[] = [h('h2', {}, 'Toss lesson'), h('p', {}, `Toss the rice ${LESSON_TOSSES} times (T, gamepad Y, or flick the controller/phone up).`), h('p', { 'data-testid': 'toss-count' }, `Tosses: ${l.tosses.length} / ${LESSON_TOSSES}`), again, close];
+      this.root.replaceChildren(...parts.filter((c): c is HTMLElement => c !== null));
       return;
     }
     const s = l.summary();
-    const row = (name: string, you: string, chef: string) => h('tr', {}, h('td', {}, name), h('td', {}, you), h('td', {}, chef));
     const csv = h('button', { type: 'button', 'data-testid': 'toss-csv' }, 'Download CSV');
     csv.addEventListener('click', () => download('toss-lesson.csv', l.toCSV(), 'text/csv;charset=utf-8'));
+    const again = h('button', { type: 'button', 'data-testid': 'toss-again' }, 'Try again');
+    again.addEventListener('click', () => this.tryAgain());
+    const advice = tossAdvice(s);
+    // With a last try: its figures beside these, ✓ where this try came closer to the chef.
+    const last = this.lastTry;
+    const cmp = last ? compareTossTries(last, s) : null;
+    const row4 = (name: string, you: string, chef: string, before?: string) => h('tr', {}, h('td', {}, name), ...(last ? [h('td', {}, before ?? '')] : []), h('td', {}, you), h('td', {}, chef));
     this.root.replaceChildren(
       h('h2', {}, 'Toss lesson: you and the chef'),
       h(
         'table',
         { 'data-testid': 'toss-summary' },
-        row('', 'you', 'chef'),
-        row('toss frequency', `${s.frequencyHz.toFixed(2)} Hz`, `${CHEF.frequencyHz.toFixed(2)} Hz`),
-        row('fraction tossed', `${(100 * s.fractionTossed).toFixed(0)} %`, `${(100 * CHEF.fractionTossed).toFixed(0)} %`),
-        row('flight height', `${(100 * s.flightHeightM).toFixed(1)} cm`, `${(100 * CHEF.flightHeightM).toFixed(1)} cm`),
-        row('rice lost', `${(100 * s.fractionLost).toFixed(1)} %`, `${(100 * CHEF.fractionLost).toFixed(1)} %`),
+        row4('', last ? 'this try' : 'you', 'chef', 'last try'),
+        row4('toss frequency', `${s.frequencyHz.toFixed(2)} Hz${cmp?.[0]!.better ? ' ✓' : ''}`, `${CHEF.frequencyHz.toFixed(2)} Hz`, cmp?.[0]!.last),
+        row4('fraction tossed', `${(100 * s.fractionTossed).toFixed(0)} %${cmp?.[1]!.better ? ' ✓' : ''}`, `${(100 * CHEF.fractionTossed).toFixed(0)} %`, cmp?.[1]!.last),
+        row4('flight height', `${(100 * s.flightHeightM).toFixed(1)} cm${cmp?.[2]!.better ? ' ✓' : ''}`, `${(100 * CHEF.flightHeightM).toFixed(1)} cm`, cmp?.[2]!.last),
+        row4('rice lost', `${(100 * s.fractionLost).toFixed(1)} %${cmp?.[3]!.better ? ' ✓' : ''}`, `${(100 * CHEF.fractionLost).toFixed(1)} %`, cmp?.[3]!.last),
       ),
-      csv,
+      ...(cmp ? [h('p', { class: 'hint', 'data-testid': 'toss-compare' }, `Beside your last try: ✓ where this one is closer to the chef (${cmp.filter((c) => c.better).length} of 4).`)] : []),
+      h('p', { class: 'advice', 'data-testid': 'toss-advice', 'data-key': advice.key }, advice.text),
+      h('div', { class: 'actions' }, again, csv),
       close,
     );
   }
