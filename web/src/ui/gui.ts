@@ -6,6 +6,7 @@ import GUI from 'lil-gui';
 import { DEFAULT_LATTICE, LATTICE_PRESETS } from '../sim/presets';
 import { Container, findModel, Model, MODELS } from '../wasm/abi';
 import { QUALITY_LEVELS } from '../scene/quality';
+import { panels } from './panels';
 
 export interface Settings {
   lattice: string;
@@ -49,7 +50,10 @@ export interface GuiCallbacks {
   rebuild(): void;
   /** Model parameters changed (applied to the running simulation). */
   params(): void;
+  /** Fresh rice, the pan levelled (the Backspace key). */
   reset(): void;
+  /** Level the pan, the rice stays (the R key). */
+  level?(): void;
   shadows(): void;
   /** The quality pin changed. */
   quality?(): void;
@@ -78,7 +82,15 @@ export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
     view.add(settings, 'qualityPin', levels).name('drawing quality').onChange(cb.quality);
     view.add(settings, 'qualityChosen').name('now drawing').disable().listen();
   }
-  gui.add({ reset: cb.reset }, 'reset').name('reset rice (R level pan)');
+  // Each button says what it does and which key does the same (input/keyboard.ts's KEY_HELP).
+  gui.add({ reset: cb.reset }, 'reset').name('refill: fresh rice, pan levelled (Backspace)');
+  if (cb.level) gui.add({ level: cb.level }, 'level').name('level the pan, keep the rice (R)');
   if (window.innerWidth < 1100 || window.innerHeight < 700) gui.close();
+  // Escape closes the settings as well (after any panel opened since).
+  const panel = { get open() { return !gui.domElement.classList.contains('lil-closed'); }, close: () => gui.close() };
+  panels().add(panel);
+  gui.onOpenClose((g) => {
+    if (g === gui && panel.open) panels().opened(panel);
+  });
   return gui;
 }
