@@ -9,8 +9,9 @@ use chahan::replay;
 use chahan::{SimConfig, Simulation};
 
 use crate::args::{number_in, CliError, ModelArgs};
-use crate::recordings::{chef_toss, ChefToss};
+use crate::recordings::{chef_toss, egg_on_one_side, ChefToss};
 use crate::ModelOptions;
+use chahan::IngredientSpec;
 
 /// Tosses the rice with Ko & Hu's two-link kinematics (translation along world x, rotation of
 /// the front about world z lagging it by a phase; period 0.3 s) and reports per toss: the
@@ -71,6 +72,9 @@ pub struct Toss {
     pub angular_displacement_rad: f64,
     /// Fraction of the serving that reached the plate or counter during this period.
     pub fraction_lost: f64,
+    /// The Lacey index of the egg laid on one side (`recordings::egg_on_one_side`) over the
+    /// pan's rice at the end of this period, when the run mixes one in.
+    pub lacey_egg: Option<f64>,
 }
 
 /// A whole run.
@@ -81,6 +85,8 @@ pub struct TossReport {
     pub retained_fraction: f64,
     pub worst_closure: f64,
     pub steps: u64,
+    /// The egg's Lacey index before the first toss, when the run mixes one in.
+    pub lacey_egg_start: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,10 +102,19 @@ pub fn measure(
     config: &SimConfig,
     k: &ChefToss,
     hz: f64,
+    egg: Option<&IngredientSpec>,
     mut around_step: impl FnMut(&Simulation),
 ) -> Result<TossReport, String> {
     let mut sim = Simulation::new(config.clone()).map_err(|e| e.to_string())?;
-    let recording = chef_toss(k);
+    let mut recording = chef_toss(k);
+    let mut lacey_egg_start = None;
+    if let Some(egg) = egg {
+        // Laid now (the replay would lay it too, but the serving is read first).
+        sim.lay_ingredient(&egg.name, egg.volume_m3, egg.at_m, egg.radius_m)
+            .map_err(|e| e.to_string())?;
+        lacey_egg_start = sim.ingredient_report()[0].lacey_pan;
+        recording.scene = None;
+    }
     let serving = sim.volumes().initial_m3;
     let period = k.period_s();
     let n = k.tosses as usize + 1; // the last bin takes the landings after the motion ends
@@ -122,6 +137,9 @@ pub fn measure(
                 sums[bin][1] += l.volume_m3 * l.flight_time_s;
                 sums[bin][2] += l.volume_m3 * carried / KO_HU_WOK_RADIUS_M;
             }
+        }
+        if egg.is_some() {
+            tosses[bin].lacey_egg = sim.ingredient_report()[0].lacey_pan;
         }
         let v = sim.volumes();
         tosses[bin].fraction_lost += v.landed_m3() - landed_before;
@@ -148,6 +166,7 @@ pub fn measure(
         retained_fraction: sim.volumes().pan_m3 / serving,
         worst_closure: worst,
         steps,
+        lacey_egg_start,
     })
 }
 
@@ -189,7 +208,10 @@ pub fn command(a: TossArgs) -> Result<(), CliError> {
     }
     let (hz, sweep, json) = (a.hz, a.sweep, a.json);
     let model = ModelOptions::new(&a.model);
-    let run = |k: &ChefToss| measure(&model.config, k, hz, |_| {}).map_err(CliError::Failed);
+    // Egg laid on the near half is mixed in by the tosses: its Lacey index per toss.
+    let egg = egg_on_one_side();
+    let run =
+        |k: &ChefToss| measure(&model.config, k, hz, Some(&egg), |_| {}).map_err(CliError::Failed);
     if sweep {
         let mut rows = Vec::new();
         for lag_deg in [0.0, 30.0, 60.0, 80.0, 90.0, 120.0, 150.0, 180.0] {
@@ -220,22 +242,28 @@ pub fn command(a: TossArgs) -> Result<(), CliError> {
                         "fraction_lost_per_toss": m.fraction_lost,
                         "retained_fraction": r.retained_fraction,
                         "worst_closure": r.worst_closure,
+                        "lacey_egg_start": r.lacey_egg_start,
+                        "lacey_egg_after_first_toss": r.tosses.first().and_then(|t| t.lacey_egg),
+                        "lacey_egg_end": r.tosses.last().and_then(|t| t.lacey_egg),
                     })
                 })
                 .collect();
             println!("{}", serde_json::json!({ "sweep": items }));
         } else {
-            println!("vary            value   tossed/toss  height m  flight s  angle °  lost/toss  retained");
+            println!("vary            value   tossed/toss  height m  flight s  angle °  lost/toss  retained  Lacey egg: 1st toss  end");
             for (what, value, r) in &rows {
                 let m = steady_mean(r);
+                let lacey = |m: Option<f64>| m.map_or("—".into(), |m| format!("{m:.3}"));
                 println!(
-                    "{what:<14} {value:7.3}   {:9.3}  {:8.4}  {:8.4}  {:7.2}  {:9.4}  {:8.4}",
+                    "{what:<14} {value:7.3}   {:9.3}  {:8.4}  {:8.4}  {:7.2}  {:9.4}  {:8.4}  {:>19}  {:>5}",
                     m.fraction_tossed,
                     m.flight_height_m,
                     m.flight_time_s,
                     m.angular_displacement_rad.to_degrees(),
                     m.fraction_lost,
-                    r.retained_fraction
+                    r.retained_fraction,
+                    lacey(r.tosses.first().and_then(|t| t.lacey_egg)),
+                    lacey(r.tosses.last().and_then(|t| t.lacey_egg)),
                 );
             }
         }
@@ -254,6 +282,7 @@ pub fn command(a: TossArgs) -> Result<(), CliError> {
                     "flight_time_s": t.flight_time_s,
                     "angular_displacement_rad": t.angular_displacement_rad,
                     "fraction_lost": t.fraction_lost,
+                    "lacey_egg": t.lacey_egg,
                 })
             })
             .collect();
@@ -267,6 +296,7 @@ pub fn command(a: TossArgs) -> Result<(), CliError> {
                 "tosses": tosses,
                 "retained_fraction": r.retained_fraction,
                 "worst_closure": r.worst_closure,
+                "lacey_egg_start": r.lacey_egg_start,
             })
         );
     } else {
@@ -276,16 +306,21 @@ pub fn command(a: TossArgs) -> Result<(), CliError> {
             k.phase_lag_rad.to_degrees(),
             k.tosses
         );
-        println!("toss  tossed  height m  flight s  angle °  lost");
+        println!(
+            "egg laid on the near half: Lacey index {} before the first toss",
+            r.lacey_egg_start.map_or("—".into(), |m| format!("{m:.3}"))
+        );
+        println!("toss  tossed  height m  flight s  angle °  lost    Lacey egg");
         for t in &r.tosses {
             println!(
-                "{:4}  {:6.3}  {:8.4}  {:8.4}  {:7.2}  {:.4}",
+                "{:4}  {:6.3}  {:8.4}  {:8.4}  {:7.2}  {:.4}  {}",
                 t.index,
                 t.fraction_tossed,
                 t.flight_height_m,
                 t.flight_time_s,
                 t.angular_displacement_rad.to_degrees(),
-                t.fraction_lost
+                t.fraction_lost,
+                t.lacey_egg.map_or("—".into(), |m| format!("{m:.3}"))
             );
         }
         println!(
@@ -302,7 +337,14 @@ mod tests {
 
     #[test]
     fn chef_toss_throws_rice_up_and_catches_it() {
-        let r = measure(&SimConfig::default(), &ChefToss::default(), 120.0, |_| {}).unwrap();
+        let r = measure(
+            &SimConfig::default(),
+            &ChefToss::default(),
+            120.0,
+            None,
+            |_| {},
+        )
+        .unwrap();
         let m = steady_mean(&r);
         assert!(m.fraction_tossed > 0.2, "{m:?}");
         assert!(m.flight_height_m > TOSSED_MIN_HEIGHT_M, "{m:?}");
@@ -315,9 +357,15 @@ mod tests {
         let kept: Vec<f64> = [60.0, 120.0, 240.0]
             .iter()
             .map(|&hz| {
-                measure(&SimConfig::default(), &ChefToss::default(), hz, |_| {})
-                    .unwrap()
-                    .retained_fraction
+                measure(
+                    &SimConfig::default(),
+                    &ChefToss::default(),
+                    hz,
+                    None,
+                    |_| {},
+                )
+                .unwrap()
+                .retained_fraction
             })
             .collect();
         for k in &kept {

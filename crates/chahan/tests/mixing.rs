@@ -234,3 +234,53 @@ fn drawn_grains_take_their_kind_from_the_share_they_stand_for() {
         "{seen} egg grains drawn, {expected:.1} expected (z = {z:.2})"
     );
 }
+
+/// The egg of `toss-in-the-egg.jsonl` mixes the same at 60, 120 and 240 steps per second and
+/// on 331 and 2107 points: its Lacey index one second in (two tosses) and at the end agree
+/// within 0.05 with the shipped scene's (120 Hz, 331 points).
+#[test]
+fn tossing_mixes_the_egg_alike_at_any_step_rate_and_resolution() {
+    let rec = shipped()
+        .into_iter()
+        .find(|(n, _)| n == "toss-in-the-egg.jsonl")
+        .unwrap()
+        .1;
+    let run = |hz: f64, lattice: Option<chahan::LatticeSpec>| {
+        let mut config = SimConfig::default();
+        rec.scene.as_ref().unwrap().apply(&mut config);
+        if let Some(l) = lattice {
+            config.lattice = l;
+        }
+        let mut sim = Simulation::new(config).unwrap();
+        let mut at_one_s = f64::NAN;
+        replay::replay(&mut sim, &rec, hz, |s, k| {
+            if k == hz as u64 {
+                at_one_s = s.ingredient_report()[0].lacey_pan.unwrap();
+            }
+        })
+        .unwrap();
+        (at_one_s, sim.ingredient_report()[0].lacey_pan.unwrap())
+    };
+    let shipped_run = run(120.0, None);
+    assert!(
+        shipped_run.1 >= 0.8,
+        "twenty tosses leave M = {}",
+        shipped_run.1
+    );
+    for (hz, lattice) in [
+        (60.0, None),
+        (240.0, None),
+        (120.0, Some(chahan::LatticeSpec::Ring { rings: 26 })),
+    ] {
+        let other = run(hz, lattice);
+        eprintln!("{hz} Hz {lattice:?}: {other:?} vs {shipped_run:?}");
+        assert!(
+            (other.0 - shipped_run.0).abs() <= 0.05,
+            "{hz} Hz {lattice:?}: {other:?} vs {shipped_run:?}"
+        );
+        assert!(
+            (other.1 - shipped_run.1).abs() <= 0.05,
+            "{hz} Hz {lattice:?}: {other:?} vs {shipped_run:?}"
+        );
+    }
+}
