@@ -139,6 +139,9 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
     // A tool in the pan: the spatula's cost per step.
     log("bench: a tool in the pan (spatula-push, slide-wall-to-wall with a spatula) ...");
     let tools = tool_rows(quick);
+    // Three ingredients' shares on the rice (issue 18): what carrying them costs per step.
+    log("bench: three ingredients on the rice (tilt-to-spill, chef-toss) ...");
+    let ingredients = ingredient_rows(quick);
     // Toss window (issue 9): steps while rice flies vs at rest, on the chef's toss.
     log("bench: toss window (chef's toss) ...");
     let toss_rows: Vec<toss_window::TossWindow> = if quick {
@@ -178,6 +181,7 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
         println!("{}", scaling.to_json());
         println!("{}", table41_json(&table41, &wasm));
         println!("{}", tool_json(&tools));
+        println!("{}", ingredient_json(&ingredients));
         println!("{}", toss_window::to_json(&toss_rows));
         if let Some(b) = &budget {
             println!("{}", budget_json(b, &wasm));
@@ -196,6 +200,7 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
             &machine,
         );
         print_tool_table(&tools);
+        print_ingredient_table(&ingredients);
         toss_window::print(&toss_rows);
         if let Some(p) = &plot_path {
             println!("plot: {}", p.display());
@@ -1448,6 +1453,119 @@ fn print_tool_table(rows: &[ToolRow]) {
                 held.mean_s * 1e6,
                 held.max_s * 1e6,
                 held.mean_s / bare.mean_s
+            );
+        }
+    }
+}
+
+const TILT_TO_SPILL: &str = include_str!("../../../recordings/tilt-to-spill.jsonl");
+const CHEF_TOSS: &str = include_str!("../../../recordings/chef-toss.jsonl");
+
+/// Three ingredients' shares laid on the serving as fields (egg on the near half at 0.2, scallion
+/// 0.05 everywhere, ham 0.1 on the far half): to every stage but the drawing they are what
+/// three ingredients are, and they change no bit of the rice, so the with/without pair replays
+/// the same heights and the ratio is the carrying alone.
+fn add_three_shares(sim: &mut Simulation) {
+    let x = sim.pan().lattice.x.clone();
+    let egg: Vec<f64> = x.iter().map(|&x| if x < 0.0 { 0.2 } else { 0.0 }).collect();
+    let scallion = vec![0.05; x.len()];
+    let ham: Vec<f64> = x.iter().map(|&x| if x > 0.0 { 0.1 } else { 0.0 }).collect();
+    for share in [egg, scallion, ham] {
+        sim.add_field(&share).expect("a share per point");
+    }
+}
+
+/// One row of the ingredient table: a recording replayed on a lattice, with or without the
+/// three shares; the repeat with the lowest mean step wins.
+fn ingredient_row(
+    case: &'static str,
+    size: Size,
+    rec: &chahan::recording::Recording,
+    with: bool,
+    repeats: usize,
+) -> ToolRow {
+    let mut best: Option<ToolRow> = None;
+    for _ in 0..repeats {
+        let mut sim = Simulation::new(size.default_serving_config()).expect("valid");
+        if with {
+            add_three_shares(&mut sim);
+        }
+        let points = sim.pan().lattice.len();
+        let (mut last, mut max_s) = (Instant::now(), 0.0f64);
+        let start = last;
+        let steps = replay::replay(&mut sim, rec, workload::HZ, |_, _| {
+            let now = Instant::now();
+            max_s = max_s.max((now - last).as_secs_f64());
+            last = now;
+        })
+        .expect("replay");
+        let mean_s = (last - start).as_secs_f64() / steps.max(1) as f64;
+        if best.as_ref().is_none_or(|b| mean_s < b.mean_s) {
+            best = Some(ToolRow {
+                case,
+                tool: with,
+                label: size.label(),
+                points,
+                steps,
+                mean_s,
+                max_s,
+            });
+        }
+    }
+    best.expect("at least one repeat")
+}
+
+/// The ingredient rows: a spilling recording and a tossing one, without and with the three
+/// shares, on ring 10 and ring 26 (ring 10 only with `--quick`).
+fn ingredient_rows(quick: bool) -> Vec<ToolRow> {
+    let spill = chahan::recording::parse(TILT_TO_SPILL).expect("shipped recording parses");
+    let toss = chahan::recording::parse(CHEF_TOSS).expect("shipped recording parses");
+    let rings: &[u32] = if quick { &[10] } else { &[10, 26] };
+    let repeats = if quick { 1 } else { 3 };
+    let mut rows = Vec::new();
+    for &r in rings {
+        for (case, rec) in [("tilt-to-spill", &spill), ("chef-toss", &toss)] {
+            rows.push(ingredient_row(case, Size::Ring(r), rec, false, repeats));
+            rows.push(ingredient_row(case, Size::Ring(r), rec, true, repeats));
+        }
+    }
+    rows
+}
+
+fn ingredient_json(rows: &[ToolRow]) -> Value {
+    json!({
+        "kind": "ingredients",
+        "rows": rows.iter().map(|r| json!({
+            "case": r.case,
+            "three_shares": r.tool,
+            "size": r.label,
+            "points": r.points,
+            "steps": r.steps,
+            "mean_step_us": r.mean_s * 1e6,
+            "max_step_us": r.max_s * 1e6,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn print_ingredient_table(rows: &[ToolRow]) {
+    println!();
+    println!("three ingredients' shares on the rice, both layers (replayed whole, 120 Hz; µs per step, mean and slowest):");
+    println!(
+        "  {:<14} {:<9} {:>6}  {:>12} {:>12}  {:>12} {:>12}  {:>6}",
+        "case", "lattice", "points", "none mean", "max", "three mean", "max", "ratio"
+    );
+    for pair in rows.chunks(2) {
+        if let [bare, with] = pair {
+            println!(
+                "  {:<14} {:<9} {:>6}  {:>12.1} {:>12.1}  {:>12.1} {:>12.1}  {:>5.2}×",
+                bare.case,
+                bare.label,
+                bare.points,
+                bare.mean_s * 1e6,
+                bare.max_s * 1e6,
+                with.mean_s * 1e6,
+                with.max_s * 1e6,
+                with.mean_s / bare.mean_s
             );
         }
     }

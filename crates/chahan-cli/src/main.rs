@@ -192,7 +192,7 @@ fn replay_command(a: ReplayArgs) -> Result<(), CliError> {
     let mut lacey: Vec<Vec<(&'static str, Option<f64>)>> = Vec::new();
     let steps = replay::replay(&mut sim, &recording, hz, |s, k| {
         rim.add(s);
-        if !s.ingredients().is_empty() {
+        if csv.is_some() && !s.ingredients().is_empty() {
             lacey.push(
                 s.ingredient_report()
                     .iter()

@@ -80,8 +80,8 @@ pub fn pick_kind(kinds: &[(usize, u8)], share: impl Fn(usize) -> f64, u: f64) ->
 
 #[derive(Clone, Debug, Default, PartialEq)]
 struct PassScratch {
-    leaving_m: Vec<Vec<f64>>,
-    arriving_m: Vec<Vec<f64>>,
+    leaving: Vec<Content>,
+    arriving: Vec<Content>,
     out_m: Vec<f64>,
     in_m: Vec<f64>,
 }
@@ -244,9 +244,10 @@ impl Fields {
             return;
         }
         let n = start_m.len();
+        let count = self.count();
         let PassScratch {
-            mut leaving_m,
-            mut arriving_m,
+            mut leaving,
+            mut arriving,
             mut out_m,
             mut in_m,
         } = core::mem::take(&mut self.pass);
@@ -264,20 +265,13 @@ impl Fields {
                 in_m[i] -= m;
             }
         }
-        leaving_m.resize(self.count(), Vec::new());
-        arriving_m.resize(self.count(), Vec::new());
-        for f in 0..self.count() {
-            leaving_m[f].clear();
-            leaving_m[f].resize(n, 0.0);
-            arriving_m[f].clear();
-            arriving_m[f].resize(n, 0.0);
-        }
+        // What leaves each point (its top), and what reaches it: one `Content` per point,
+        // written only where something leaves, zeroed after use where something arrives.
+        leaving.resize(n, [0.0; MAX_FIELDS]);
+        arriving.resize(n, [0.0; MAX_FIELDS]);
         for i in 0..n {
             if out_m[i] > 0.0 {
-                let taken = self.take_top(i, start_m[i], out_m[i]);
-                for (l, t) in leaving_m.iter_mut().zip(&taken) {
-                    l[i] = *t;
-                }
+                leaving[i] = self.take_top(i, start_m[i], out_m[i]);
             }
         }
         for (&[i, j], &m) in pairs.iter().zip(flux_m) {
@@ -289,22 +283,21 @@ impl Fields {
                 continue;
             };
             let share = m / out_m[from];
-            for (a, l) in arriving_m.iter_mut().zip(&leaving_m) {
-                a[to] += l[from] * share;
+            let (l, a) = (leaving[from], &mut arriving[to]);
+            for f in 0..count {
+                a[f] += l[f] * share;
             }
         }
         for i in 0..n {
             if in_m[i] > 0.0 {
-                let mut content = [0.0; MAX_FIELDS];
-                for (c, a) in content.iter_mut().zip(&arriving_m) {
-                    *c = a[i];
-                }
+                let content = arriving[i];
                 self.put_top(i, start_m[i] - out_m[i], in_m[i], &content);
+                arriving[i] = [0.0; MAX_FIELDS];
             }
         }
         self.pass = PassScratch {
-            leaving_m,
-            arriving_m,
+            leaving,
+            arriving,
             out_m,
             in_m,
         };

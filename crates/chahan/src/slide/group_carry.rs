@@ -24,9 +24,10 @@ use crate::heightfield::lattice::Lattice;
 
 /// Most parts the slide's moves are applied in. Each part is a Jacobi pass (every move takes
 /// its share of its donor as the part found it), so a point passes on at most its own column
-/// per part: a flux of k columns needs k parts. One part where the flux is under a column keeps
-/// the upwind scheme's smearing least.
-pub const MAX_SUBSTEPS: usize = 8;
+/// per part: a flux of k columns needs k parts, and what a donor cannot pass on in three is
+/// settled by the pool (a toss's sudden shifts; `slide-wall-to-wall` never needs more). One
+/// part where the flux is under a column keeps the upwind scheme's smearing least.
+pub const MAX_SUBSTEPS: usize = 3;
 
 /// Buffers of the carry, kept between steps.
 #[derive(Clone, Debug, Default)]
@@ -41,10 +42,11 @@ pub struct CarryScratch {
     moves: Vec<Move>,
     /// Each point's outflow (all its moves), m.
     out_m: Vec<f64>,
-    /// The state at the start of a part (Jacobi).
+    /// The state at the start of a part (Jacobi): heights, floor depths, and each field's
+    /// value in each layer (`(2 f + layer) · N + point`; NaN where the layer is empty).
     start_m: Vec<f64>,
     start_floor: Vec<f64>,
-    start_fields: Fields,
+    values: Vec<f64>,
 }
 
 /// One move of the slide's flux: `height_m` of rice from point `from` to its neighbour in the
@@ -168,7 +170,7 @@ pub fn carry_fields(
         out_m,
         start_m,
         start_floor,
-        start_fields,
+        values,
     } = scratch;
     carried_m.clear();
     carried_m.extend_from_slice(before_m);
@@ -198,11 +200,32 @@ pub fn carry_fields(
             }
         }
         let parts = (libm::ceil(most) as usize).clamp(1, MAX_SUBSTEPS);
+        let (n, count) = (lattice.len(), fields.count());
         for _ in 0..parts {
-            // Jacobi: every move takes its share of its donor as the part found it.
+            // Jacobi: every move takes its share of its donor as the part found it; each
+            // layer's value per point (NaN where the layer is empty) is read once per part.
             start_m.clone_from(carried_m);
             start_floor.clone_from(floor_d);
-            start_fields.clone_from(fields);
+            values.clear();
+            for f in 0..count {
+                let (c, fl) = (&fields.content_m[f], &fields.floor_m[f]);
+                values.extend((0..n).map(|p| {
+                    let d = start_floor[p];
+                    if d > 0.0 {
+                        fl[p] / d
+                    } else {
+                        f64::NAN
+                    }
+                }));
+                values.extend((0..n).map(|p| {
+                    let d = start_m[p] - start_floor[p];
+                    if d > 0.0 {
+                        (c[p] - fl[p]) / d
+                    } else {
+                        f64::NAN
+                    }
+                }));
+            }
             out_m.iter_mut().for_each(|o| *o = 0.0);
             for mv in moves.iter() {
                 out_m[mv.from as usize] += mv.height_m / parts as f64;
@@ -220,44 +243,37 @@ pub fn carry_fields(
                 let share = dh / have;
                 let courant = if out > have { 1.0 } else { out / have };
                 let single = mv.behind != NONE && single_move[from] == 1;
-                let floor_moved = start_floor[from] * share;
-                let upper_moved = (have - start_floor[from]) * share;
-                floor_d[from] -= floor_moved;
-                floor_d[to] += floor_moved;
-                for f in 0..fields.count() {
-                    let c = &start_fields.content_m[f];
-                    let fl = &start_fields.floor_m[f];
-                    let layer = |p: usize, floor: bool| -> Option<(f64, f64)> {
-                        if p == NONE as usize {
-                            return None;
-                        }
-                        let depth = if floor {
-                            start_floor[p]
-                        } else {
-                            start_m[p] - start_floor[p]
-                        };
-                        let content = if floor { fl[p] } else { c[p] - fl[p] };
-                        (depth > 0.0).then_some((content, depth))
-                    };
+                let depth = [start_floor[from], have - start_floor[from]];
+                let thick = [depth[0] * share, depth[1] * share];
+                floor_d[from] -= thick[0];
+                floor_d[to] += thick[0];
+                let value_at = |base: usize, p: u32| -> Option<f64> {
+                    if p == NONE {
+                        return None;
+                    }
+                    let v = values[base + p as usize];
+                    (!v.is_nan()).then_some(v)
+                };
+                for f in 0..count {
                     let mut moved = [0.0; 2];
-                    for (k, floor) in [true, false].into_iter().enumerate() {
-                        let thick = if floor { floor_moved } else { upper_moved };
-                        let Some((content, depth)) = layer(from, floor) else {
+                    for layer in 0..2 {
+                        let base = (2 * f + layer) * n;
+                        let own = values[base + from];
+                        if own.is_nan() {
                             continue;
-                        };
-                        let own = content / depth;
+                        }
                         let value = if single {
                             limited(
                                 own,
-                                layer(mv.behind as usize, floor).map(|(c, d)| c / d),
-                                layer(to, floor).map(|(c, d)| c / d),
+                                value_at(base, mv.behind),
+                                value_at(base, mv.to),
                                 courant,
-                                (content, depth, thick),
+                                (own * depth[layer], depth[layer], thick[layer]),
                             )
                         } else {
                             own
                         };
-                        moved[k] = thick * value;
+                        moved[layer] = thick[layer] * value;
                     }
                     fields.floor_m[f][from] -= moved[0];
                     fields.floor_m[f][to] += moved[0];
