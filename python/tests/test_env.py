@@ -21,7 +21,7 @@ def rollout(env, seed, steps=40):
     return np.array(trace), np.array(rewards)
 
 
-@pytest.mark.parametrize("kwargs", [{"task": "serve"}, {"task": "toss"}, {"task": "serve", "tool": "spatula"}])
+@pytest.mark.parametrize("kwargs", [{"task": "serve"}, {"task": "toss"}, {"task": "mix"}, {"task": "serve", "tool": "spatula"}])
 def test_pan_env_passes_gymnasiums_env_checker(kwargs):
     env = gym.make("chahan/Pan-v0", **kwargs)
     check_env(env.unwrapped, skip_render_check=True)
@@ -98,9 +98,43 @@ def test_a_closed_environment_refuses_to_step_or_reset():
         env.reset(seed=0)
 
 
-def test_unknown_tasks_say_which_exist_and_why_mix_and_heat_are_missing():
-    with pytest.raises(ValueError, match="serve, toss.*mix and heat"):
-        PanEnv(task="mix")
+def test_unknown_tasks_say_which_exist_and_why_heat_is_missing():
+    with pytest.raises(ValueError, match="mix, serve, toss.*heat"):
+        PanEnv(task="heat")
+
+
+def test_shaking_the_pan_mixes_the_egg_and_the_rewards_sum_to_the_mixing():
+    env = PanEnv(task="mix")
+    obs, info = env.reset(seed=3)
+    start = info["lacey_egg"]
+    # The egg lies on the near half: its share is there, not on the far half.
+    xz = env.lattice_xz
+    near, far = obs["egg_share"][xz[:, 0] < -0.03], obs["egg_share"][xz[:, 0] > 0.03]
+    assert near.mean() > 0.05 and far.max() == 0.0
+    total = 0.0
+    for k in range(60):
+        # To and fro along x at about 3 Hz (the toss's translation), level.
+        action = np.array([0, 0, 0, 1.0 if (k // 2) % 2 == 0 else -1.0], np.float32)
+        obs, reward, terminated, _, info = env.step(action)
+        total += reward
+        assert not terminated
+    assert info["lacey_egg"] > start + 0.05, (start, info["lacey_egg"])
+    assert total == pytest.approx(info["lacey_egg"] - start - 10 * info["lost_share"], abs=1e-9)
+    sim = env.simulation
+    assert sim.ingredient_volume("egg", "all") == pytest.approx(4e-5, rel=1e-9)
+
+
+def test_bad_ingredients_are_refused_by_name():
+    sim = chahan.Simulation()
+    with pytest.raises(chahan.ChahanError, match="unknown ingredient 'bacon'"):
+        sim.lay_ingredient("bacon", 1e-5, (0, 0), 0.03)
+    with pytest.raises(chahan.ChahanError, match="volume"):
+        sim.lay_ingredient("egg", -1.0, (0, 0), 0.03)
+    with pytest.raises(chahan.ChahanError, match="centre"):
+        sim.add_ingredient("egg", 1e-5, (1.0, 0), 0.03)
+    assert sim.ingredient_field("egg") is None and sim.field_count == 0
+    sim.add_ingredient("scallion", 1e-5, (0, 0), 0.03)
+    assert sim.ingredient_field("scallion") == 0
 
 
 def test_vectorised_environments_step_like_single_ones():

@@ -1425,6 +1425,33 @@ pub unsafe extern "C" fn chahan_recording_tool_pose_at(
     recording_pose(rec, t_s, out, "tool_pose_at time", |r, t| r.tool_pose_at(t))
 }
 
+/// `replay::ingredients_due`: applies to `sim` what the recording's scene lays or pours before
+/// step `k` of a replay at `hz` (`k = 0`: before the first step, the ingredients laid at the
+/// start). Every caller that steps through a recording itself calls it before each step, so
+/// the scene is applied as `chahan replay` applies it. `OK`, or an error on the simulation
+/// (`chahan_sim_last_error`; a refused ingredient) or `E_NULL`.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_recording_ingredients_due(
+    sim: *mut Handle,
+    rec: *const RecordingHandle,
+    k: u64,
+    hz: f64,
+) -> i32 {
+    let (Some(h), Some(r)) = (handle_mut(sim), rec.as_ref()) else {
+        return E_NULL;
+    };
+    let Some(recording) = r.recording.as_ref() else {
+        h.error = format!("the recording was refused: {}", r.error);
+        return E_INVALID_ARGUMENT;
+    };
+    if !hz.is_finite() || !(MIN_STEP_HZ..=MAX_STEP_HZ).contains(&hz) {
+        h.error = format!("step rate {hz} Hz must be between {MIN_STEP_HZ} and {MAX_STEP_HZ}");
+        return E_INVALID_ARGUMENT;
+    }
+    let result = replay::ingredients_due(&mut h.sim, recording, k, hz);
+    h.report(result)
+}
+
 /// `replay::step_count`: the steps of 1/`hz` that cover the recording, or a negative status
 /// for a rate `chahan replay` refuses.
 #[no_mangle]

@@ -109,6 +109,7 @@ export interface ChahanExports {
   chahan_sim_ep_kinds(sim: Ptr, body: number): Ptr;
   chahan_sim_ff_kinds(sim: Ptr): Ptr;
   chahan_sim_air_kinds(sim: Ptr): Ptr;
+  chahan_sim_recording_ingredients_due(sim: Ptr, rec: Ptr, k: bigint, hz: number): number;
   chahan_sim_write_scene(sim: Ptr, hz: number): number;
   chahan_sim_scene_json(sim: Ptr): Ptr;
   chahan_sim_scene_json_len(sim: Ptr): number;
@@ -263,6 +264,7 @@ export const REQUIRED_EXPORTS = [
   'chahan_sim_ep_kinds',
   'chahan_sim_ff_kinds',
   'chahan_sim_air_kinds',
+  'chahan_sim_recording_ingredients_due',
   'chahan_sim_write_scene',
   'chahan_sim_scene_json',
   'chahan_sim_scene_json_len',

@@ -415,6 +415,52 @@ class Simulation:
         np.divide(content, height, out=out, where=height > 0.0)
         return out
 
+    # ---- ingredients (egg, scallion, ham): fields that share the rice's volume ----
+
+    INGREDIENTS = ("rice", "egg", "scallion", "ham")
+
+    def _kind(self, name) -> int:
+        if not isinstance(name, str) or name not in self.INGREDIENTS[1:]:
+            raise ChahanError(f"unknown ingredient {name!r} (egg, scallion, ham)")
+        return self.INGREDIENTS.index(name)
+
+    def lay_ingredient(self, name: str, volume_m3: float, at_m: Sequence[float], radius_m: float) -> None:
+        """Lays ``volume_m3`` of ingredient ``name`` evenly on top of the pan's rice over the disc
+        of ``radius_m`` around pan-frame (x, z) ``at_m``, before the first step. Refused (a
+        ``ChahanError`` naming the problem, nothing changed) for an unknown name, a volume that
+        is not positive or does not fit, a disc off the floor, or after the first step."""
+        kind = self._kind(name)
+        v = _finite_number(volume_m3, "volume_m3")
+        x, z = _finite_vector(at_m, 2, "at_m")
+        r = _finite_number(radius_m, "radius_m")
+        self._check(lib.chahan_sim_lay_ingredient(self._h(), kind, v, x, z, r))
+
+    def add_ingredient(self, name: str, volume_m3: float, at_m: Sequence[float], radius_m: float) -> None:
+        """Pours ``volume_m3`` of ingredient ``name`` into the pan: free-fall particles dropped
+        over the disc, which land and join the rice where they fall. Refused like
+        ``lay_ingredient`` (but allowed at any time)."""
+        kind = self._kind(name)
+        v = _finite_number(volume_m3, "volume_m3")
+        x, z = _finite_vector(at_m, 2, "at_m")
+        r = _finite_number(radius_m, "radius_m")
+        self._check(lib.chahan_sim_add_ingredient(self._h(), kind, v, x, z, r))
+
+    def ingredient_field(self, name: str) -> Optional[int]:
+        """The field carrying ingredient ``name`` (for ``field_values``), or None if never added."""
+        f = lib.chahan_sim_ingredient_field(self._h(), self._kind(name))
+        return None if f < 0 else int(f)
+
+    def ingredient_lacey(self, name: str, body="pan") -> float:
+        """The ingredient's Lacey mixing index over the pan's (or the plate's) rice: 0
+        segregated, 1 random; NaN where undefined (never added, no rice, none of it there)."""
+        return lib.chahan_sim_ingredient_lacey(self._h(), self._kind(name), _body(body))
+
+    def ingredient_volume(self, name: str, body="pan") -> float:
+        """The ingredient's volume on a body (pan, plate, counter), or with ``body="all"``
+        everywhere (bodies, tool, air), m³."""
+        b = 3 if body == "all" else _body(body)
+        return lib.chahan_sim_ingredient_volume(self._h(), self._kind(name), b)
+
     def mesh_heights(self, body="pan") -> np.ndarray:
         """Heights to draw the mesh at, m (f32 view; the existence-probability surface)."""
         h, b = self._h(), _body(body)
@@ -496,8 +542,10 @@ class Simulation:
             p, q = recording.tool_pose_at(0.0)
             self._check(lib.chahan_sim_set_tool(h, TOOL_CODES[recording.tool], *p, *q))
         self._stepped_since_rest = True
+        self._ingredients_due(recording, 0, dt)
         for k in range(1, steps + 1):
             t = k * dt
+            self._ingredients_due(recording, k, dt)
             if recording.tool is not None:
                 p, q = recording.tool_pose_at(t)
                 self._check(lib.chahan_sim_set_tool_pose(h, *p, *q))
@@ -505,6 +553,23 @@ class Simulation:
             if after_step is not None:
                 after_step(self, k)
         return steps
+
+    def _ingredients_due(self, recording: Recording, k: int, dt: float) -> None:
+        # The scene's ingredients as the model's replay applies them (replay::ingredients_due,
+        # crates/chahan/src/io/replay.rs): laid before the first step (k = 0); a pour timed at T
+        # with the first step that starts at or after T.
+        for g in recording.scene.get("ingredients", []):
+            t = g.get("time_s")
+            if k == 0:
+                if t is None:
+                    self.lay_ingredient(g["name"], g["volume_m3"], g["at"], g["radius_m"])
+                continue
+            if t is None:
+                continue
+            start = (k - 1) * dt + 1e-12
+            before = (k - 2) * dt + 1e-12 if k >= 2 else -math.inf
+            if before < t <= start:
+                self.add_ingredient(g["name"], g["volume_m3"], g["at"], g["radius_m"])
 
     # ---- recordings out ----
 

@@ -2,7 +2,6 @@
 //! so that a seed and a recording give the same bits on every target.
 
 use crate::base::report::StepError;
-use crate::io::recorded_scene::IngredientSpec;
 use crate::io::recording::Recording;
 use crate::simulation::Simulation;
 
@@ -34,30 +33,11 @@ pub fn replay(
         sim.set_tool(Some(kind), pose)?;
     }
     // The scene's ingredients: laid on the rice now, or poured in at their times.
-    let mut pours: Vec<&IngredientSpec> = Vec::new();
-    for g in recording.scene.iter().flat_map(|s| &s.ingredients) {
-        match g.time_s {
-            None => sim.lay_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?,
-            Some(_) => pours.push(g),
-        }
-    }
-    pours.sort_by(|a, b| {
-        a.time_s
-            .partial_cmp(&b.time_s)
-            .unwrap_or(core::cmp::Ordering::Equal)
-    });
-    let mut next_pour = 0;
+    ingredients_due(sim, recording, 0, hz)?;
     let dt = 1.0 / hz;
     let steps = step_count(recording, hz);
     for k in 1..=steps {
-        // A pour timed within this step starts with it.
-        while let Some(g) = pours.get(next_pour) {
-            if g.time_s.unwrap_or(0.0) > (k - 1) as f64 * dt + 1e-12 {
-                break;
-            }
-            sim.add_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?;
-            next_pour += 1;
-        }
+        ingredients_due(sim, recording, k, hz)?;
         if let Some(tool) = recording.tool_pose_at(k as f64 * dt) {
             sim.set_tool_pose(tool)?;
         }
@@ -65,6 +45,43 @@ pub fn replay(
         after_step(sim, k);
     }
     Ok(steps)
+}
+
+/// What of the recording's scene's ingredients is due before step `k` (of `1/hz` s) of its
+/// replay: with `k = 0`, before the first step, those laid on the rice at the start; with
+/// `k ≥ 1`, those poured in at a time within that step's start (a pour timed at T starts with
+/// the first step that starts at or after T: `(k − 2)/hz < T ≤ (k − 1)/hz`, to 1e-12 s). Every
+/// loop that steps through a recording (here, the C ABI's callers) calls it before each step,
+/// so the scene is applied the same way everywhere.
+pub fn ingredients_due(
+    sim: &mut Simulation,
+    recording: &Recording,
+    k: u64,
+    hz: f64,
+) -> Result<(), StepError> {
+    let Some(scene) = &recording.scene else {
+        return Ok(());
+    };
+    let dt = 1.0 / hz;
+    const SLACK_S: f64 = 1e-12;
+    for g in &scene.ingredients {
+        match (k, g.time_s) {
+            (0, None) => sim.lay_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?,
+            (0, Some(_)) | (_, None) => {}
+            (k, Some(t)) => {
+                let start = (k - 1) as f64 * dt + SLACK_S;
+                let before = if k >= 2 {
+                    (k - 2) as f64 * dt + SLACK_S
+                } else {
+                    f64::NEG_INFINITY
+                };
+                if t > before && t <= start {
+                    sim.add_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?;
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Where spilled rice crossed the rim, gathered over a run (issue 8): the length of rim that

@@ -119,6 +119,8 @@ class PanEnv(gym.Env):
             "volumes": spaces.Box(0.0, 1.0, shape=(5,), dtype=np.float32),
             "pan": spaces.Box(np.array(pan_low, np.float32), np.array(pan_high, np.float32), dtype=np.float32),
         }
+        for name in self.task.observes:
+            observation[f"{name}_share"] = spaces.Box(0.0, 1.0, shape=(n,), dtype=np.float32)
         if tool:
             low = [TOOL_X_RANGE_M[0], TOOL_Y_RANGE_M[0], TOOL_Z_RANGE_M[0], -MAX_TOOL_PITCH_RAD]
             high = [TOOL_X_RANGE_M[1], TOOL_Y_RANGE_M[1], TOOL_Z_RANGE_M[1], MAX_TOOL_PITCH_RAD]
@@ -247,6 +249,10 @@ class PanEnv(gym.Env):
             "volumes": np.clip(shares.as_array(), 0.0, 1.0).astype(np.float32),
             "pan": np.array([self._position[0], self._position[1], *self._tilt, r[0], r[1], r[2], r[3]], dtype=np.float32),
         }
+        for name in self.task.observes:
+            field = sim.ingredient_field(name)
+            share = sim.field_values(field) if field is not None else np.zeros(len(sim.heights))
+            obs[f"{name}_share"] = np.clip(share, 0.0, 1.0).astype(np.float32)
         if self.tool:
             obs["tool"] = np.array([*self._tool_position, self._tool_pitch], dtype=np.float32)
         return obs
