@@ -51,6 +51,20 @@ export type Param = (typeof Param)[keyof typeof Param];
 export const Body = { Pan: 0, Plate: 1, Counter: 2 } as const;
 export type Body = (typeof Body)[keyof typeof Body];
 
+/** chahan_sim_ingredient_volume's body code for "everywhere" (pan, plate, counter, tool, air). */
+export const BODY_EVERYWHERE = 3;
+
+/**
+ * Ingredient kinds are the model's preset indices (crates/chahan/src/mixing/ingredient.rs,
+ * PRESETS): the ABI gives colours, sizes and shapes by index, the names are these.
+ */
+export const INGREDIENT_NAMES = ['rice', 'egg', 'scallion', 'ham'] as const;
+export type IngredientName = (typeof INGREDIENT_NAMES)[number];
+
+/** chahan_ingredient_shape codes. */
+export const INGREDIENT_SHAPES = ['grain', 'bits', 'ring', 'cube'] as const;
+export type IngredientShape = (typeof INGREDIENT_SHAPES)[number];
+
 type Ptr = number;
 
 /** The module's exports exactly as chahan.h declares them (wasm32 lowering). */

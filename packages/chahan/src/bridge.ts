@@ -19,6 +19,10 @@ import {
   Param,
   REQUIRED_EXPORTS,
   CHAHAN_OK,
+  BODY_EVERYWHERE,
+  INGREDIENT_NAMES,
+  INGREDIENT_SHAPES,
+  type IngredientShape,
   CHAHAN_RECORDING_STRIDE,
   CHAHAN_RECORDING_STRIDE_TOOL,
   RECORDING_TOOL_NAMES,
@@ -123,6 +127,29 @@ export interface BodyFrame {
   epCount: number;
   /** 7 doubles: px py pz qx qy qz qw (world). */
   pose: Float64Array;
+  /** 1 byte per existence-probability particle: the ingredient kind it is drawn as (0 rice). */
+  epKinds: Uint8Array;
+}
+
+/** Particles in the world frame (free fall, airborne): x, y, z, diameter each, and their kinds. */
+export interface ParticleFrame {
+  count: number;
+  /** 4 floats per particle: x, y, z, diameter, world m. */
+  data: Float32Array;
+  /** 1 byte per particle: the ingredient kind it is drawn as (0 rice). */
+  kinds: Uint8Array;
+}
+
+/** One ingredient preset of the model (chahan_ingredient_*): what it is and how it is drawn. */
+export interface IngredientPreset {
+  /** The preset index, the kind the *_kinds views give. */
+  kind: number;
+  name: string;
+  /** 0xRRGGBB. */
+  colour: number;
+  /** A typical piece's size, m. */
+  sizeM: number;
+  shape: IngredientShape;
 }
 
 /** Static description of one body (does not change between steps). */
@@ -142,6 +169,38 @@ class BodyViews {
   readonly tris = new ViewSlot(Uint32Array);
   readonly ep = new ViewSlot(Float32Array);
   readonly pose = new ViewSlot(Float64Array);
+  readonly epKinds = new ViewSlot(Uint8Array);
+}
+
+/**
+ * One ingredient of a recording's scene (`"ingredients":[{"name":"egg","volume_m3":5e-5,
+ * "at":[x,z],"radius_m":0.06,"time_s":T}]`, as the model read it): laid on the rice before the
+ * first step, or with `timeS` poured in at that time (crates/chahan/src/io/replay.rs).
+ */
+export interface SceneIngredient {
+  name: string;
+  /** The preset index (-1 for a name this module does not know; the model refuses those first). */
+  kind: number;
+  volumeM3: number;
+  at: [number, number];
+  radiusM: number;
+  timeS?: number;
+}
+
+/** The scene's ingredients (RecordedScene::to_json's "ingredients"), pours sorted by time. */
+export function sceneIngredients(scene: Record<string, unknown> | undefined, presets: readonly IngredientPreset[]): SceneIngredient[] {
+  const list = scene?.ingredients;
+  if (!Array.isArray(list)) return [];
+  const out: SceneIngredient[] = [];
+  for (const g of list as Record<string, unknown>[]) {
+    const name = String(g.name);
+    const at = Array.isArray(g.at) ? (g.at as number[]) : [0, 0];
+    const item: SceneIngredient = { name, kind: presets.findIndex((p) => p.name === name), volumeM3: Number(g.volume_m3), at: [Number(at[0]), Number(at[1])], radiusM: Number(g.radius_m) };
+    if (typeof g.time_s === 'number') item.timeS = g.time_s;
+    out.push(item);
+  }
+  // Laid ones first (in order), then the pours by time, as replay.rs does.
+  return [...out.filter((g) => g.timeS === undefined), ...out.filter((g) => g.timeS !== undefined).sort((a, b) => a.timeS! - b.timeS!)];
 }
 
 /**
@@ -216,6 +275,8 @@ async function instantiateBytes(bytes: BufferSource, what: string): Promise<WebA
 }
 
 export class ChahanModule {
+  private presets: readonly IngredientPreset[] | null = null;
+
   private constructor(
     readonly exports: ChahanExports,
     readonly abiVersion: number,
@@ -266,6 +327,36 @@ export class ChahanModule {
       );
     }
     return new ChahanModule(exports, version);
+  }
+
+  /**
+   * The model's ingredient presets by kind (0 rice, 1 egg, 2 scallion, 3 ham): colour, piece
+   * size and shape read from the ABI once, frozen.
+   */
+  get ingredientPresets(): readonly IngredientPreset[] {
+    if (this.presets) return this.presets;
+    const e = this.exports;
+    const n = e.chahan_ingredient_kind_count() >>> 0;
+    const out: IngredientPreset[] = [];
+    for (let k = 0; k < n; k++) {
+      const shape = e.chahan_ingredient_shape(k) >>> 0;
+      out.push(
+        Object.freeze({
+          kind: k,
+          name: INGREDIENT_NAMES[k] ?? `kind ${k}`,
+          colour: e.chahan_ingredient_colour_rgb(k) >>> 0,
+          sizeM: e.chahan_ingredient_size_m(k),
+          shape: INGREDIENT_SHAPES[shape] ?? 'grain',
+        }),
+      );
+    }
+    this.presets = Object.freeze(out);
+    return this.presets;
+  }
+
+  /** The kind of an ingredient's name ('egg' → 1), or -1 for a name the model does not have. */
+  ingredientKind(name: string): number {
+    return this.ingredientPresets.findIndex((p) => p.name === name);
   }
 
   readString(ptr: number, len: number): string {
@@ -433,6 +524,8 @@ export class ModelRecording {
   readonly scene: Record<string, unknown> | undefined;
   /** The last sample's time, s (Recording::duration_s). */
   readonly duration: number;
+  /** The scene's ingredients: laid before the first step, or poured at `timeS` (sorted). */
+  readonly ingredients: readonly SceneIngredient[];
   private handle: number;
   /** 7 doubles of wasm memory the pose calls write into (8-aligned inside a byte allocation). */
   private readonly scratch: number;
@@ -449,6 +542,7 @@ export class ModelRecording {
     const scene = module.readString(e.chahan_recording_scene_json(handle) >>> 0, e.chahan_recording_scene_json_len(handle) >>> 0);
     this.scene = scene !== '' ? (JSON.parse(scene) as Record<string, unknown>) : undefined;
     this.duration = e.chahan_recording_duration_s(handle);
+    this.ingredients = sceneIngredients(this.scene, module.ingredientPresets);
     this.scratchRaw = e.chahan_alloc(SCRATCH_BYTES) >>> 0;
     this.scratch = (this.scratchRaw + 7) & ~7;
   }
@@ -511,6 +605,29 @@ export class ModelRecording {
     return this.module.readString(ptr, e.chahan_recording_jsonl_len(this.h()) >>> 0);
   }
 
+  /**
+   * Sets up `sim` as `chahan replay` does before its first step (crates/chahan/src/io/replay.rs):
+   * the pan at the first pose at rest, the tool taken up, the scene's untimed ingredients laid.
+   * Returns the pours still to come (poured by `pourDue` before the steps they fall in).
+   */
+  begin(sim: ChahanSim): SceneIngredient[] {
+    sim.teleport(this.poseAt(0));
+    if (this.toolKind !== 0) sim.setTool(this.toolKind, this.toolPoseAt(0)!);
+    for (const g of this.ingredients) if (g.timeS === undefined) sim.layIngredient(kindOrFail(g), g.volumeM3, g.at[0], g.at[1], g.radiusM);
+    return this.ingredients.filter((g) => g.timeS !== undefined);
+  }
+
+  /**
+   * Before step k (1-based) at 1/hz: pours the scene's pours timed within it (time_s ≤ (k−1)·dt,
+   * as replay.rs), removing them from `pending`.
+   */
+  static pourDue(sim: ChahanSim, pending: SceneIngredient[], k: number, dt: number): void {
+    while (pending.length > 0 && pending[0]!.timeS! <= (k - 1) * dt + 1e-12) {
+      const g = pending.shift()!;
+      sim.pourIngredient(kindOrFail(g), g.volumeM3, g.at[0], g.at[1], g.radiusM);
+    }
+  }
+
   /** The samples and header fields as plain data (copied). */
   toRecording(): Recording {
     const e = this.module.exports;
@@ -549,11 +666,18 @@ export class ModelRecording {
 
 const SCRATCH_BYTES = 7 * 8 + 8;
 
+function kindOrFail(g: SceneIngredient): number {
+  if (g.kind < 0) throw new ChahanError(`the recording's scene has an ingredient ${JSON.stringify(g.name)} this chahan.wasm does not know`, -1);
+  return g.kind;
+}
+
 export class ChahanSim {
   private handle: number;
   private readonly volumeView = new ViewSlot(Float64Array);
   private readonly ffView = new ViewSlot(Float32Array);
   private readonly airView = new ViewSlot(Float32Array);
+  private readonly ffKindsView = new ViewSlot(Uint8Array);
+  private readonly airKindsView = new ViewSlot(Uint8Array);
   private readonly bodies = [new BodyViews(), new BodyViews(), new BodyViews()];
   private readonly fieldViews: ViewSlot<Float64Array>[][] = [];
 
@@ -716,6 +840,7 @@ export class ChahanSim {
     const tPtr = e.chahan_sim_triangles(h, body) >>> 0;
     const epPtr = e.chahan_sim_ep_particles(h, body) >>> 0;
     const posePtr = e.chahan_sim_body_pose(h, body) >>> 0;
+    const kindsPtr = e.chahan_sim_ep_kinds(h, body) >>> 0;
     return {
       count,
       latticeXZ: slots.xz.get(mem, xzPtr, 2 * count),
@@ -725,6 +850,7 @@ export class ChahanSim {
       ep: slots.ep.get(mem, epPtr, 4 * epCount),
       epCount,
       pose: slots.pose.get(mem, posePtr, 7),
+      epKinds: slots.epKinds.get(mem, kindsPtr, epCount),
     };
   }
 
@@ -766,20 +892,79 @@ export class ChahanSim {
     return slot.get(e.memory, ptr, count);
   }
 
-  /** Free-fall particles: 4 floats each (x, y, z, diameter), world m. */
-  freeFall(): { count: number; data: Float32Array } {
+  /** Free-fall particles: 4 floats each (x, y, z, diameter), world m, and their kinds. */
+  freeFall(): ParticleFrame {
     const e = this.e;
     const h = this.h();
     const count = e.chahan_sim_ff_count(h) >>> 0;
-    return { count, data: this.ffView.get(e.memory, e.chahan_sim_ff_particles(h) >>> 0, 4 * count) };
+    const ptr = e.chahan_sim_ff_particles(h) >>> 0;
+    const kinds = e.chahan_sim_ff_kinds(h) >>> 0;
+    return { count, data: this.ffView.get(e.memory, ptr, 4 * count), kinds: this.ffKindsView.get(e.memory, kinds, count) };
   }
 
-  /** Airborne rice of a toss as grains: 4 floats each (x, y, z, diameter), world m. */
-  airborne(): { count: number; data: Float32Array } {
+  /** Airborne rice of a toss as grains: 4 floats each (x, y, z, diameter), world m, and their kinds. */
+  airborne(): ParticleFrame {
     const e = this.e;
     const h = this.h();
     const count = e.chahan_sim_air_count(h) >>> 0;
-    return { count, data: this.airView.get(e.memory, e.chahan_sim_air_particles(h) >>> 0, 4 * count) };
+    const ptr = e.chahan_sim_air_particles(h) >>> 0;
+    const kinds = e.chahan_sim_air_kinds(h) >>> 0;
+    return { count, data: this.airView.get(e.memory, ptr, 4 * count), kinds: this.airKindsView.get(e.memory, kinds, count) };
+  }
+
+  // ---- ingredients (issue 18): kinds are the model's preset indices (ChahanModule.ingredientPresets) ----
+
+  /**
+   * Lays `volumeM3` of ingredient `kind` on top of the pan's rice over the disc of `radiusM`
+   * around pan-frame (x, z), before the first step. Refused (ChahanError with the model's
+   * reason, nothing changed) for an unknown kind, rice, a volume that is not positive or does
+   * not fit, a disc off the floor, or after the first step.
+   */
+  layIngredient(kind: number, volumeM3: number, x: number, z: number, radiusM: number): void {
+    this.check(this.e.chahan_sim_lay_ingredient(this.h(), kind >>> 0, volumeM3, x, z, radiusM), 'lay_ingredient');
+  }
+
+  /**
+   * Pours `volumeM3` of ingredient `kind` into the pan: free-fall particles dropped 5 cm above
+   * the rim over the disc of `radiusM` around pan-frame (x, z); they land and join the heap.
+   * Refused like layIngredient (any time).
+   */
+  pourIngredient(kind: number, volumeM3: number, x: number, z: number, radiusM: number): void {
+    this.check(this.e.chahan_sim_add_ingredient(this.h(), kind >>> 0, volumeM3, x, z, radiusM), 'add_ingredient');
+  }
+
+  /** The field carrying ingredient `kind` (for fieldContent), or -1 if it was never added. */
+  ingredientField(kind: number): number {
+    return this.e.chahan_sim_ingredient_field(this.h(), kind >>> 0);
+  }
+
+  /** Ingredient `kind`'s Lacey mixing index over a body's rice (pan or plate); NaN where undefined. */
+  ingredientLacey(kind: number, body: Body): number {
+    return this.e.chahan_sim_ingredient_lacey(this.h(), kind >>> 0, body);
+  }
+
+  /** Ingredient `kind`'s volume on a body, or with BODY_EVERYWHERE (3) everywhere, m³; 0 if never added. */
+  ingredientVolume(kind: number, body: Body | typeof BODY_EVERYWHERE): number {
+    return this.e.chahan_sim_ingredient_volume(this.h(), kind >>> 0, body);
+  }
+
+  /**
+   * Ingredient `kind`'s share of the rice per point of a body (content / height, 0 where there
+   * is no rice or it was never added), written into `out` (one per lattice point; allocated
+   * when not given or of the wrong length). Two views read, no call per point.
+   */
+  ingredientShare(kind: number, body: Body, out?: Float64Array): Float64Array {
+    const n = this.e.chahan_sim_lattice_len(this.h(), body) >>> 0;
+    const share = out && out.length === n ? out : new Float64Array(n);
+    const field = this.ingredientField(kind);
+    if (field < 0) return share.fill(0);
+    const content = this.fieldContent(body, field);
+    const height = this.body(body).height;
+    for (let i = 0; i < n; i++) {
+      const hi = height[i]!;
+      share[i] = hi > 1e-9 ? content[i]! / hi : 0;
+    }
+    return share;
   }
 
   free(): void {

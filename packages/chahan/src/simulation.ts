@@ -6,14 +6,16 @@
  * NaN, a recording that does not parse) throws a ChahanError that names the argument and what
  * was wrong, and the simulation is left exactly as it was.
  */
-import { Body, CONTAINER_NAMES, Container, LatticeKind, MODELS, Model, Param } from './abi.js';
+import { Body, BODY_EVERYWHERE, CONTAINER_NAMES, Container, type IngredientName, LatticeKind, MODELS, Model, Param } from './abi.js';
 import {
   ChahanError,
   ChahanModule,
   type BodyFrame,
   type BodyShape,
   type ChahanSim,
-  type ModelRecording,
+  type IngredientPreset,
+  type ParticleFrame,
+  ModelRecording,
   type Pose,
   type Quat,
   type Vec3,
@@ -62,6 +64,12 @@ export interface SimulationOptions {
   muStatic?: number;
   muKinetic?: number;
 }
+
+/** An ingredient by name ('egg', 'scallion', 'ham') or by kind (its preset index, 1..3). */
+export type IngredientRef = IngredientName | number;
+
+/** Where an ingredient's volume is measured: a body, or everywhere (bodies, tool, air). */
+export type VolumeBody = BodyName | 'everywhere';
 
 /** A field that rides on the rice, with the name it was registered under. */
 export interface Field {
@@ -321,14 +329,25 @@ export class Simulation {
     return this.raw.shape(bodyCode('shape: body', body));
   }
 
-  /** Spill in free fall: 4 floats each (x, y, z, diameter), world m. */
-  freeFall(): { count: number; data: Float32Array } {
+  /** Spill in free fall (and poured ingredients falling in): 4 floats each (x, y, z, diameter), world m, and `kinds`. */
+  freeFall(): ParticleFrame {
     return this.raw.freeFall();
   }
 
-  /** Rice in the air after a toss, as grains: 4 floats each, world m. */
-  airborne(): { count: number; data: Float32Array } {
+  /** Rice in the air after a toss, as grains: 4 floats each, world m, and `kinds`. */
+  airborne(): ParticleFrame {
     return this.raw.airborne();
+  }
+
+  /**
+   * The kind each drawn particle is drawn as (one byte each, 0 rice, 1 egg, 2 scallion, 3 ham;
+   * see `ingredients`), in the order of `view(body).ep`, `freeFall().data` or
+   * `airborne().data`: views, valid until the next step.
+   */
+  kinds(of: BodyName | Body | 'freeFall' | 'airborne'): Uint8Array {
+    if (of === 'freeFall') return this.raw.freeFall().kinds;
+    if (of === 'airborne') return this.raw.airborne().kinds;
+    return this.raw.body(bodyCode('kinds: of', of)).epKinds;
   }
 
   // ---- the cooking tool (second hand) ----
@@ -354,6 +373,117 @@ export class Simulation {
     return { name: t.kind === 2 ? 'ladle' : 'spatula', pose: t.pose };
   }
 
+  // ---- ingredients (issue 18): egg, scallion, ham mixed into the rice by the model ----
+
+  /** The model's ingredient presets by kind (0 rice, 1 egg, 2 scallion, 3 ham): name, colour (0xRRGGBB), piece size (m), shape. */
+  get ingredients(): readonly IngredientPreset[] {
+    return this.module.ingredientPresets;
+  }
+
+  /** The presets of a loaded module (the same table for every simulation of it). */
+  static ingredientPresets(module: ChahanModule): readonly IngredientPreset[] {
+    return module.ingredientPresets;
+  }
+
+  /** The kind of an ingredient (name or kind), or a ChahanError naming the choices. */
+  private kindOf(what: string, g: unknown): number {
+    const presets = this.module.ingredientPresets;
+    const choices = presets.slice(1).map((p) => `'${p.name}'`).join(', ');
+    if (typeof g === 'string') {
+      const k = presets.findIndex((p) => p.name === g);
+      if (k === 0) throw new ChahanError(`${what}: rice is the serving the ingredients share the volume with, not an ingredient (expected one of ${choices})`, -1);
+      if (k > 0) return k;
+    } else if (typeof g === 'number' && Number.isInteger(g) && g >= 1 && g < presets.length) {
+      return g;
+    }
+    throw new ChahanError(`${what}: ingredient must be one of ${choices} or its kind 1..${presets.length - 1}, got ${describeValue(g)}`, -1);
+  }
+
+  /** Checks a lay or a pour's arguments (the model checks the volume's room and the floor too). */
+  private ingredientArgs(what: string, g: unknown, volumeM3: unknown, at: unknown, radiusM: unknown): [number, number, number, number, number] {
+    const kind = this.kindOf(what, g);
+    const v = finite(`${what}: volumeM3`, volumeM3);
+    if (!(v > 0)) throw new ChahanError(`${what}: volumeM3 must be > 0, got ${v}`, -1);
+    if (!Array.isArray(at) && !ArrayBuffer.isView(at)) throw new ChahanError(`${what}: at must be [x, z] (pan frame, m), got ${describeValue(at)}`, -1);
+    const a = at as ArrayLike<unknown>;
+    if (a.length !== 2) throw new ChahanError(`${what}: at must have 2 numbers [x, z], got ${a.length}`, -1);
+    const x = finite(`${what}: at[0]`, a[0]);
+    const z = finite(`${what}: at[1]`, a[1]);
+    const r = finite(`${what}: radiusM`, radiusM);
+    if (!(r > 0)) throw new ChahanError(`${what}: radiusM must be > 0, got ${r}`, -1);
+    return [kind, v, x, z, r];
+  }
+
+  /** Calls the model; its refusal becomes `what: <the model's reason>`. */
+  private modelCall(what: string, run: () => void): void {
+    try {
+      run();
+    } catch (e) {
+      if (e instanceof ChahanError) throw new ChahanError(`${what}: ${e.message}`, e.code);
+      throw e;
+    }
+  }
+
+  /** The ingredient's field in fieldList (registered the first time it is laid or poured). */
+  private noteIngredient(kind: number): void {
+    const index = this.raw.ingredientField(kind);
+    const name = this.module.ingredientPresets[kind]!.name;
+    if (index >= 0 && !this.fields.some((f) => f.index === index)) this.fields.push({ index, name, kind: 'ingredient' });
+  }
+
+  /**
+   * Lays `volumeM3` of an ingredient evenly on top of the pan's rice over the disc of
+   * `radiusM` around `at` = [x, z] (pan frame, m): a scene's start, the egg on one side.
+   * Before the first step only (then pour). The serving grows by it.
+   *
+   *   sim.layIngredient('egg', 50e-6, [-0.05, 0], 0.06);
+   */
+  layIngredient(ingredient: IngredientRef, volumeM3: number, at: readonly [number, number], radiusM: number): this {
+    const [kind, v, x, z, r] = this.ingredientArgs('layIngredient', ingredient, volumeM3, at, radiusM);
+    this.modelCall('layIngredient', () => this.raw.layIngredient(kind, v, x, z, r));
+    this.noteIngredient(kind);
+    return this;
+  }
+
+  /**
+   * Pours `volumeM3` of an ingredient into the pan: pieces dropped 5 cm above the rim over the
+   * disc of `radiusM` around `at` = [x, z] (pan frame, m), at rest in the world; they fall
+   * (`freeFall()`), land on the rice and join the heap. Any time.
+   *
+   *   sim.pourIngredient('scallion', 40e-6, [0.02, 0], 0.04);
+   */
+  pourIngredient(ingredient: IngredientRef, volumeM3: number, at: readonly [number, number], radiusM: number): this {
+    const [kind, v, x, z, r] = this.ingredientArgs('pourIngredient', ingredient, volumeM3, at, radiusM);
+    this.modelCall('pourIngredient', () => this.raw.pourIngredient(kind, v, x, z, r));
+    this.noteIngredient(kind);
+    return this;
+  }
+
+  /** The Lacey mixing index of an ingredient over the rice of the pan or the plate: 0 unmixed … 1 well mixed; NaN where undefined (none of it there, no rice). */
+  ingredientLacey(ingredient: IngredientRef, body: 'pan' | 'plate' | Body = 'pan'): number {
+    const kind = this.kindOf('ingredientLacey', ingredient);
+    const b = bodyCode('ingredientLacey: body', body);
+    if (b === Body.Counter) throw new ChahanError(`ingredientLacey: body must be 'pan' or 'plate', got 'counter'`, -1);
+    return this.raw.ingredientLacey(kind, b);
+  }
+
+  /** An ingredient's volume on a body, or 'everywhere' (bodies, tool and air), m³; 0 before it is added. */
+  ingredientVolume(ingredient: IngredientRef, body: VolumeBody | Body = 'pan'): number {
+    const kind = this.kindOf('ingredientVolume', ingredient);
+    if (body === 'everywhere') return this.raw.ingredientVolume(kind, BODY_EVERYWHERE);
+    try {
+      return this.raw.ingredientVolume(kind, bodyCode('ingredientVolume: body', body));
+    } catch {
+      throw new ChahanError(`ingredientVolume: body must be 'pan', 'plate', 'counter' or 'everywhere', got ${describeValue(body)}`, -1);
+    }
+  }
+
+  /** An ingredient's share of the rice per point of a body (0..1; 0 where there is no rice), a copy. */
+  ingredientShare(ingredient: IngredientRef, body: BodyName | Body = 'pan'): Float64Array {
+    const kind = this.kindOf('ingredientShare', ingredient);
+    return this.raw.ingredientShare(kind, bodyCode('ingredientShare: body', body));
+  }
+
   // ---- fields: what rides on the rice ----
 
   /**
@@ -361,8 +491,10 @@ export class Simulation {
    * lattice point (an array or typed array of `view('pan').count` numbers), or a function of
    * a point's pan-local x, z (m) and index. Returns the field.
    */
-  addField(values: ArrayLike<number> | ((x: number, z: number, i: number) => number), name = `field ${this.fields.length}`, kind: Field['kind'] = 'field'): Field {
+  addField(values: ArrayLike<number> | ((x: number, z: number, i: number) => number), name = `field ${this.fields.length}`, kind: 'field' | 'heat' = 'field'): Field {
     if (typeof name !== 'string') throw new ChahanError(`addField: name must be a string, got ${describeValue(name)}`, -1);
+    if (this.module.ingredientPresets.some((p) => p.name === name)) throw new ChahanError(`addField: ${JSON.stringify(name)} is an ingredient the model knows: lay or pour it (layIngredient, pourIngredient)`, -1);
+    if (kind !== 'field' && kind !== 'heat') throw new ChahanError(`addField: kind must be 'field' or 'heat', got ${describeValue(kind)}`, -1);
     if (this.fields.some((f) => f.name === name)) throw new ChahanError(`addField: a field named ${JSON.stringify(name)} exists already`, -1);
     const frame = this.raw.body(Body.Pan);
     const n = frame.count;
@@ -383,17 +515,6 @@ export class Simulation {
   }
 
   /**
-   * An ingredient mixed into the rice (egg, spring onion…): its share of the rice, 0..1, per
-   * pan point. A field today; when the C ABI grows ingredients (their own grains, colours,
-   * densities), this is where they will be.
-   */
-  addIngredient(name: string, share: number | ArrayLike<number> | ((x: number, z: number, i: number) => number)): Field {
-    if (typeof name !== 'string' || name === '') throw new ChahanError(`addIngredient: name must be a non-empty string, got ${describeValue(name)}`, -1);
-    const values = typeof share === 'number' ? (finite(`addIngredient: share`, share), () => share) : share;
-    return this.addField(values, name, 'ingredient');
-  }
-
-  /**
    * Heat in the rice: a temperature per pan point (°C, or any unit), carried and mixed with
    * the rice as a conserved field. The model has no stove or cooling yet: nothing adds or
    * removes heat, so this is the extension point where a heat source will plug in.
@@ -403,7 +524,7 @@ export class Simulation {
     return this.addField(values, 'heat', 'heat');
   }
 
-  /** The fields registered here (ingredients, heat, plain fields). */
+  /** The fields on the rice: plain fields and heat registered here, and the model's ingredient fields (kind 'ingredient') once laid or poured. */
   get fieldList(): readonly Field[] {
     return this.fields;
   }
@@ -479,7 +600,8 @@ export class Simulation {
 
   /**
    * Replays a recording here, as `chahan replay` does (pan put at the first pose at rest, the
-   * tool taken up, then stepped at 1/hz to the file's poses), from the current rice. Parsed
+   * tool taken up, the scene's ingredients laid — a fresh simulation, before its first step —
+   * and poured at their times, then stepped at 1/hz to the file's poses), from the current rice. Parsed
    * first: a file that does not parse throws and changes nothing. Returns the steps taken.
    */
   replay(text: string, hz = this.hz): number {
@@ -488,15 +610,17 @@ export class Simulation {
     try {
       const steps = rec.stepCount(rate);
       const dt = 1 / rate;
-      this.raw.teleport(rec.poseAt(0));
-      if (rec.toolKind !== 0) this.raw.setTool(rec.toolKind, rec.toolPoseAt(0)!);
+      // The first pose, the tool, the scene's laid ingredients; its pours at their times.
+      const pours = rec.begin(this.raw);
       for (let k = 1; k <= steps; k++) {
+        ModelRecording.pourDue(this.raw, pours, k, dt);
         const t = k * dt;
         if (rec.toolKind !== 0) this.raw.setToolPose(rec.toolPoseAt(t)!);
         const pose = rec.poseAt(t);
         this.raw.step(dt, pose);
         this.recorder?.push(this.raw.time(), pose);
       }
+      for (const g of rec.ingredients) if (g.kind > 0) this.noteIngredient(g.kind);
       return steps;
     } finally {
       rec.free();

@@ -141,9 +141,26 @@ class Heightfield {
   }
 }
 
-/** Particles (x, y, z, diameter) drawn as grain-shaped instances. */
+/**
+ * Per kind (0 rice, 1 egg, 2 scallion, 3 ham): the instance's colour and its shape as scales of
+ * the grain ellipsoid (length, thickness, width): a rice grain, a flat egg bit, a thin disc of
+ * scallion, a small cube-ish dice of ham.
+ */
+interface KindLook {
+  colour: THREE.Color;
+  scale: [number, number, number];
+}
+const SHAPE_SCALE: Record<string, [number, number, number]> = {
+  grain: [1, GRAIN_ASPECT, GRAIN_ASPECT],
+  bits: [0.9, 0.28, 0.75],
+  ring: [0.7, 0.18, 0.7],
+  cube: [0.6, 0.5, 0.6],
+};
+
+/** Particles (x, y, z, diameter) drawn as grain-shaped instances, coloured by their kind. */
 class Grains {
   readonly mesh: THREE.InstancedMesh;
+  private readonly colours: Float32Array;
   private readonly q = new THREE.Quaternion();
   private readonly e = new THREE.Euler();
   private readonly m = new THREE.Matrix4();
@@ -156,42 +173,56 @@ class Grains {
     readonly capacity: number,
     private readonly tumble: boolean,
     private readonly salt: number,
+    private readonly looks: readonly KindLook[],
   ) {
     this.mesh = new THREE.InstancedMesh(geometry, material, capacity);
     this.mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+    this.colours = new Float32Array(3 * capacity).fill(1);
+    this.mesh.instanceColor = new THREE.InstancedBufferAttribute(this.colours, 3).setUsage(THREE.DynamicDrawUsage);
     this.mesh.frustumCulled = false;
     this.mesh.castShadow = true;
     this.mesh.count = 0;
   }
 
-  update(data: Float32Array, count: number): void {
+  /** `kinds`: one byte per particle (the model's *_kinds view), or none for all rice. */
+  update(data: Float32Array, count: number, kinds?: Uint8Array): void {
     const n = Math.min(count, this.capacity);
     const out = this.mesh.instanceMatrix.array as Float32Array;
+    const col = this.colours;
+    const looks = this.looks;
     for (let i = 0; i < n; i++) {
       const x = data[4 * i]!;
       const y = data[4 * i + 1]!;
       const z = data[4 * i + 2]!;
       const d = data[4 * i + 3]!;
+      const look = looks[kinds?.[i] ?? 0] ?? looks[0]!;
+      const [sl, st, sw] = look.scale;
+      col[3 * i] = look.colour.r;
+      col[3 * i + 1] = look.colour.g;
+      col[3 * i + 2] = look.colour.b;
       const r = hash01(i + this.salt);
       if (this.tumble) {
         this.e.set(r * 6.283, hash01(i + 7 * this.salt) * 6.283, hash01(i + 13 * this.salt) * 6.283);
         this.q.setFromEuler(this.e);
-        this.m.compose(this.v.set(x, y, z), this.q, this.s.set(d, d * GRAIN_ASPECT, d * GRAIN_ASPECT));
+        this.m.compose(this.v.set(x, y, z), this.q, this.s.set(d * sl, d * st, d * sw));
         this.m.toArray(out, 16 * i);
       } else {
-        // Lying on the rice: a yaw, the grain's half-thickness above the particle's centre.
+        // Lying on the rice: a yaw, the piece's half-thickness above the particle's centre.
         const c = Math.cos(r * 6.283);
         const s = Math.sin(r * 6.283);
-        const w = d * GRAIN_ASPECT;
+        const l = d * sl;
+        const t = d * st;
+        const w = d * sw;
         const o = 16 * i;
-        out[o] = c * d; out[o + 1] = 0; out[o + 2] = -s * d; out[o + 3] = 0;
-        out[o + 4] = 0; out[o + 5] = w; out[o + 6] = 0; out[o + 7] = 0;
+        out[o] = c * l; out[o + 1] = 0; out[o + 2] = -s * l; out[o + 3] = 0;
+        out[o + 4] = 0; out[o + 5] = t; out[o + 6] = 0; out[o + 7] = 0;
         out[o + 8] = s * w; out[o + 9] = 0; out[o + 10] = c * w; out[o + 11] = 0;
         out[o + 12] = x; out[o + 13] = y; out[o + 14] = z; out[o + 15] = 1;
       }
     }
     this.mesh.count = n;
     this.mesh.instanceMatrix.needsUpdate = true;
+    this.mesh.instanceColor!.needsUpdate = true;
   }
 }
 
@@ -251,6 +282,8 @@ export class RiceObject extends THREE.Object3D {
   private readonly drawn: { body: Body; group: THREE.Group; field: Heightfield; grains: Grains | null }[] = [];
   private readonly spill: Grains[] = [];
   private readonly grainGeometry = new THREE.SphereGeometry(0.5, 8, 5);
+  /** Colour and shape per ingredient kind (from the model's presets). */
+  readonly kindLooks: readonly KindLook[];
 
   constructor(
     readonly sim: Simulation,
@@ -263,7 +296,14 @@ export class RiceObject extends THREE.Object3D {
     this.name = 'chahan-rice';
     const o = { pan: true, plate: true, counter: true, grains: true, spill: true, maxGrains: 20000, ...options };
     this.riceMaterial = new THREE.MeshStandardMaterial({ color: o.riceColor ?? 0xe9cf8a, roughness: 0.7, metalness: 0, vertexColors: true });
-    this.grainMaterial = new THREE.MeshStandardMaterial({ color: o.riceColor ?? 0xf3e2b0, roughness: 0.55, metalness: 0 });
+    // White: each grain's colour is its kind's (per instance), rice in riceColor.
+    this.grainMaterial = new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.55, metalness: 0 });
+    const looks: KindLook[] = sim.ingredients.map((p) => ({
+      colour: new THREE.Color(p.kind === 0 ? (o.riceColor ?? 0xf3e2b0) : p.colour),
+      scale: SHAPE_SCALE[p.shape] ?? SHAPE_SCALE.grain!,
+    }));
+    if (looks.length === 0) looks.push({ colour: new THREE.Color(o.riceColor ?? 0xf3e2b0), scale: SHAPE_SCALE.grain! });
+    this.kindLooks = looks;
     const wanted: [Body, boolean][] = [[Body.Pan, true], [Body.Plate, o.plate], [Body.Counter, o.counter]];
     for (const [body, on] of wanted) {
       if (!on) continue;
@@ -273,7 +313,7 @@ export class RiceObject extends THREE.Object3D {
       group.add(field.mesh);
       let grains: Grains | null = null;
       if (o.grains) {
-        grains = new Grains(this.grainGeometry, this.grainMaterial, o.maxGrains, false, 1000 * body + 1);
+        grains = new Grains(this.grainGeometry, this.grainMaterial, o.maxGrains, false, 1000 * body + 1, looks);
         group.add(grains.mesh);
       }
       const drawContainer = body === Body.Pan ? o.pan : body === Body.Plate;
@@ -293,7 +333,7 @@ export class RiceObject extends THREE.Object3D {
     }
     if (o.spill) {
       for (const salt of [777, 4242]) {
-        const g = new Grains(this.grainGeometry, this.grainMaterial, o.maxGrains, salt === 777, salt);
+        const g = new Grains(this.grainGeometry, this.grainMaterial, o.maxGrains, salt === 777, salt, looks);
         this.add(g.mesh);
         this.spill.push(g);
       }
@@ -311,13 +351,13 @@ export class RiceObject extends THREE.Object3D {
       d.group.position.set(p[0]!, p[1]!, p[2]!);
       d.group.quaternion.set(p[3]!, p[4]!, p[5]!, p[6]!).normalize();
       d.field.update(frame, stepped);
-      d.grains?.update(frame.ep, frame.epCount);
+      d.grains?.update(frame.ep, frame.epCount, frame.epKinds);
     }
     if (this.spill.length === 2) {
       const ff = this.sim.freeFall();
-      this.spill[0]!.update(ff.data, ff.count);
+      this.spill[0]!.update(ff.data, ff.count, ff.kinds);
       const air = this.sim.airborne();
-      this.spill[1]!.update(air.data, air.count);
+      this.spill[1]!.update(air.data, air.count, air.kinds);
     }
   }
 

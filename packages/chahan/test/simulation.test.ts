@@ -28,6 +28,8 @@ function snapshot(sim: Simulation) {
     pose: sim.pose,
     height: Array.from(sim.view('pan').height),
     fields: sim.fieldCount(),
+    ingredients: sim.ingredients.map((p) => (p.kind === 0 ? 0 : sim.ingredientVolume(p.name as never, 'everywhere'))),
+    freeFall: sim.freeFall().count,
     params: [sim.getParam('reposeAngleDeg'), sim.getParam('muStatic'), sim.getParam('muKinetic')],
   };
 }
@@ -118,12 +120,12 @@ describe('Simulation', () => {
     sim.dispose();
   });
 
-  it('carries fields, ingredients and heat with the rice, conserved', () => {
+  it('carries fields and heat with the rice, conserved', () => {
     const sim = new Simulation(module, { lattice: 'ring:10' });
-    const egg = sim.addIngredient('egg', (x) => (x > 0 ? 0.3 : 0));
+    const egg = sim.addField((x) => (x > 0 ? 0.3 : 0), 'marker');
     const heat = sim.addHeat(80);
     expect(sim.fieldCount()).toBe(2);
-    expect(sim.fieldList.map((f) => [f.name, f.kind])).toEqual([['egg', 'ingredient'], ['heat', 'heat']]);
+    expect(sim.fieldList.map((f) => [f.name, f.kind])).toEqual([['marker', 'field'], ['heat', 'heat']]);
     const egg0 = sim.fieldTotal(egg);
     const heat0 = sim.fieldTotal('heat');
     expect(heat0).toBeCloseTo(80 * sim.volumes().initial, 12);
@@ -137,6 +139,108 @@ describe('Simulation', () => {
     sim.reset();
     expect(sim.fieldCount()).toBe(0);
     expect(sim.fieldList).toEqual([]);
+    sim.dispose();
+  });
+
+  it('reads the ingredient presets from the model', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10' });
+    expect(sim.ingredients.map((p) => [p.kind, p.name, p.shape])).toEqual([
+      [0, 'rice', 'grain'],
+      [1, 'egg', 'bits'],
+      [2, 'scallion', 'ring'],
+      [3, 'ham', 'cube'],
+    ]);
+    expect(sim.ingredients[1]!.colour).toBe(0xf2c230);
+    for (const p of sim.ingredients) expect(p.sizeM).toBeGreaterThan(0.001);
+    expect(Simulation.ingredientPresets(module)).toBe(sim.ingredients);
+    sim.dispose();
+  });
+
+  it('lays egg, pours scallion: both conserved to 1e-9, mixed by a shake, drawn by kind', () => {
+    const sim = new Simulation(module, { lattice: 'ring:10', seed: 2, moundRadiusM: 0.1 });
+    const v0 = sim.volumes().initial;
+    sim.layIngredient('egg', 50e-6, [-0.05, 0], 0.06);
+    expect(sim.volumes().initial).toBeCloseTo(v0 + 50e-6, 15);
+    expect(sim.ingredientVolume('egg')).toBeCloseTo(50e-6, 15);
+    expect(sim.ingredientVolume('egg', 'everywhere')).toBeCloseTo(50e-6, 15);
+    const share = sim.ingredientShare('egg');
+    const xz = sim.view('pan').latticeXZ;
+    expect(share.length).toBe(331);
+    expect(Math.max(...share)).toBeGreaterThan(0.05);
+    for (let i = 0; i < share.length; i++) {
+      expect(share[i]).toBeGreaterThanOrEqual(0);
+      expect(share[i]).toBeLessThanOrEqual(1 + 1e-12);
+      if (Math.hypot(xz[2 * i]! + 0.05, xz[2 * i + 1]!) > 0.075) expect(share[i]).toBe(0); // only under the disc
+    }
+    const lacey0 = sim.ingredientLacey('egg');
+    expect(lacey0).toBeGreaterThanOrEqual(0);
+    expect(lacey0).toBeLessThan(0.95); // per-column shares: the egg on one side scores ~0.8
+    expect(Number.isNaN(sim.ingredientLacey('scallion'))).toBe(true); // never added
+    expect(sim.ingredientVolume('scallion')).toBe(0);
+    expect(sim.fieldList.map((f) => [f.name, f.kind])).toEqual([['egg', 'ingredient']]);
+    // Egg is drawn: some of the pan's grains are egg, all kinds are presets.
+    const pan = sim.view('pan');
+    expect(sim.kinds('pan')).toBe(pan.epKinds);
+    expect(pan.epKinds.length).toBe(pan.epCount);
+    expect([...new Set(pan.epKinds)].every((k) => k >= 0 && k <= 3)).toBe(true);
+    expect(pan.epKinds.some((k) => k === 1)).toBe(true);
+    // Pour scallion: free-fall pieces drawn as scallion, then they land in the pan.
+    const poured = 20e-6;
+    sim.pourIngredient('scallion', poured, [0.02, 0], 0.04);
+    sim.step();
+    const ff = sim.freeFall();
+    expect(ff.count).toBeGreaterThan(0);
+    expect(ff.kinds.length).toBe(ff.count);
+    expect(ff.data.length).toBe(4 * ff.count);
+    expect(ff.kinds.every((k) => k === 2)).toBe(true);
+    const total = v0 + 50e-6 + poured;
+    expect(sim.volumes().initial).toBeCloseTo(total, 15);
+    sim.advance(1.5);
+    expect(sim.freeFall().count).toBe(0);
+    expect(Math.abs(sim.ingredientVolume('scallion') - poured) / poured).toBeLessThan(1e-9);
+    expect(Math.abs(sim.ingredientVolume('egg', 'everywhere') - 50e-6) / 50e-6).toBeLessThan(1e-9);
+    // Shake the pan (a jerky side to side): the books stay closed and the kinds views fit.
+    for (let i = 0; i < 240; i++) {
+      const x = 0.03 * Math.sign(Math.sin((2 * Math.PI * 3 * i) / 120));
+      sim.step(1 / 120, { p: [x, 0.15 + 0.02 * Math.max(0, Math.sin((2 * Math.PI * 3 * i) / 120)), 0], q: [0, 0, Math.sin(0.1 * Math.sin((2 * Math.PI * 3 * i) / 120)), 1] });
+      if (i % 40 === 0) {
+        for (const of of ['pan', 'plate', 'counter', 'freeFall', 'airborne'] as const) {
+          const k = sim.kinds(of);
+          const n = of === 'freeFall' ? sim.freeFall().count : of === 'airborne' ? sim.airborne().count : sim.view(of).epCount;
+          expect(k.length).toBe(n);
+          for (const x of k) expect(x).toBeLessThanOrEqual(3);
+        }
+      }
+    }
+    expect(closure(sim.volumes())).toBeLessThan(1e-9);
+    expect(sim.ingredientLacey('egg')).toBeGreaterThan(lacey0);
+    for (const [name, v] of [['egg', 50e-6], ['scallion', poured]] as const) {
+      expect(Math.abs(sim.ingredientVolume(name, 'everywhere') - v) / v).toBeLessThan(1e-9);
+      expect(Math.abs(sim.fieldTotal(name) - v) / v).toBeLessThan(1e-9);
+    }
+    expect(sim.fieldList.map((f) => f.name)).toEqual(['egg', 'scallion']);
+    sim.reset();
+    expect(sim.fieldList).toEqual([]);
+    expect(sim.ingredientVolume('egg', 'everywhere')).toBe(0);
+    sim.dispose();
+  });
+
+  it('replays a scene with egg laid and ham poured as chahan replay does', () => {
+    const scene = { volume_m3: 0.0006, container: 'round-pan', lattice: 'ring:10', model: 'thesis', seed: 1, hz: 120, ingredients: [{ name: 'egg', volume_m3: 5e-5, at: [-0.05, 0], radius_m: 0.06 }, { name: 'ham', volume_m3: 1e-5, at: [0.03, 0], radius_m: 0.03, time_s: 0.2 }] };
+    const header = { ...newHeader(), scene };
+    const lines = [JSON.stringify(header)];
+    for (let k = 0; k <= 120; k++) lines.push(JSON.stringify({ t: k / 120, p: [0, 0.15, 0], q: [0, 0, 0, 1] }));
+    const text = lines.join('\n') + '\n';
+    const sim = new Simulation(module, { lattice: 'ring:10', volumeM3: 0.0006 });
+    sim.replay(text);
+    expect(sim.ingredientVolume('egg', 'everywhere')).toBeCloseTo(5e-5, 15);
+    expect(sim.ingredientVolume('ham', 'pan')).toBeCloseTo(1e-5, 12);
+    const model = module.replay(text, { latticeParam: 10, volumeM3: 0.0006 });
+    expect(sim.volumes()).toEqual({ ...model.volumes });
+    // The scene the model writes keeps both.
+    const written = JSON.parse(sim.sceneJson()) as { ingredients: { name: string; time_s?: number }[] };
+    expect(written.ingredients.map((g) => g.name)).toEqual(['egg', 'ham']);
+    expect(written.ingredients[1]!.time_s).toBeCloseTo(0.2, 12);
     sim.dispose();
   });
 
@@ -193,6 +297,17 @@ describe('bad input: a ChahanError that names the problem, and the simulation un
     ['a recording that is not text', (s) => s.replay(42 as never), /replay|openRecording: text must be .* got 42/],
     ['a negative mound', (s) => s.heapMound(-1), /heapMound: radiusM must be > 0, got -1/],
     ['stopping a recording never started', (s) => s.stopRecording(), /stopRecording: no recording was started/],
+    ['an unknown ingredient', (s) => s.pourIngredient('garlic' as never, 1e-5, [0, 0], 0.03), /pourIngredient: ingredient must be one of 'egg', 'scallion', 'ham' or its kind 1..3, got the string "garlic"/],
+    ['rice as an ingredient', (s) => s.pourIngredient('rice', 1e-5, [0, 0], 0.03), /pourIngredient: rice is the serving/],
+    ['a NaN volume', (s) => s.pourIngredient('egg', Number.NaN, [0, 0], 0.03), /pourIngredient: volumeM3 must be finite, got NaN/],
+    ['a negative volume', (s) => s.pourIngredient('egg', -1e-5, [0, 0], 0.03), /pourIngredient: volumeM3 must be > 0, got -0.00001/],
+    ['a volume that does not fit the pan', (s) => s.pourIngredient('egg', 1, [0, 0], 0.03), /pourIngredient: egg: volume 1 m³ must be finite, positive and fit the pan/],
+    ['a pour off the floor', (s) => s.pourIngredient('ham', 1e-5, [0.5, 0], 0.03), /pourIngredient: ham: centre \[0.5, 0.0\] m must be a point of the pan's floor/],
+    ['a NaN centre', (s) => s.pourIngredient('ham', 1e-5, [0, Number.NaN], 0.03), /pourIngredient: at\[1\] must be finite, got NaN/],
+    ['a zero radius', (s) => s.pourIngredient('scallion', 1e-5, [0, 0], 0), /pourIngredient: radiusM must be > 0, got 0/],
+    ['laying after the first step', (s) => s.layIngredient('egg', 1e-5, [0, 0], 0.03), /layIngredient: egg: ingredients are laid before the first step/],
+    ['an ingredient kind out of range', (s) => s.ingredientLacey(7 as never), /ingredientLacey: ingredient must be one of/],
+    ['a field named as an ingredient', (s) => s.addField(new Float64Array(331), 'egg'), /addField: "egg" is an ingredient the model knows/],
   ];
   for (const [what, call, message] of cases) {
     it(what, () => {

@@ -37,4 +37,35 @@ describe('RiceObject', () => {
     sim.dispose();
     expect(() => new RiceObject({} as never)).toThrow(/RiceObject: the first argument must be a Simulation/);
   });
+
+  it("colours each grain by its kind with the model's preset colours", async () => {
+    const module = await loadChahan(readFileSync(new URL('../dist/chahan.wasm', import.meta.url)));
+    const sim = new Simulation(module, { lattice: 'ring:10' });
+    sim.layIngredient('egg', 50e-6, [-0.05, 0], 0.06);
+    const rice = new RiceObject(sim);
+    const grains = rice.bodies[0]!.children.find((o) => (o as THREE.InstancedMesh).isInstancedMesh) as THREE.InstancedMesh;
+    const kinds = sim.view('pan').epKinds;
+    const egg = new THREE.Color(sim.ingredients[1]!.colour);
+    const c = new THREE.Color();
+    const near = (a: THREE.Color, b: THREE.Color) => Math.abs(a.r - b.r) + Math.abs(a.g - b.g) + Math.abs(a.b - b.b) < 1e-5;
+    let eggs = 0;
+    for (let i = 0; i < grains.count; i++) {
+      grains.getColorAt(i, c);
+      if (kinds[i] === 1) {
+        eggs++;
+        expect(near(c, egg)).toBe(true);
+      } else expect(near(c, egg)).toBe(false);
+    }
+    expect(eggs).toBeGreaterThan(0);
+    // A pour of scallion falls as scallion-green pieces.
+    sim.pourIngredient('scallion', 20e-6, [0.02, 0], 0.04).step();
+    rice.update();
+    const ff = sim.freeFall();
+    const spill = rice.children.find((o) => (o as THREE.InstancedMesh).isInstancedMesh) as THREE.InstancedMesh;
+    expect(spill.count).toBe(ff.count);
+    spill.getColorAt(0, c);
+    expect(near(c, new THREE.Color(sim.ingredients[2]!.colour))).toBe(true);
+    rice.dispose();
+    sim.dispose();
+  });
 });
