@@ -570,7 +570,8 @@ export class Simulation {
   /** Records every following step's pose (until stopRecording). */
   startRecording(description = `Recorded with the chahan npm package on ${new Date().toISOString()}.`): this {
     if (typeof description !== 'string') throw new ChahanError(`startRecording: description must be a string, got ${describeValue(description)}`, -1);
-    this.recorder = new Recorder(this.module, this.raw.sceneJson(this.hz), description);
+    // The scene now, and its lays and pours when the file is written (Recorder).
+    this.recorder = new Recorder(this.module, () => this.raw.sceneJson(this.hz), description);
     return this;
   }
 

@@ -263,6 +263,29 @@ describe('Simulation', () => {
     b.dispose();
   });
 
+  it('a recording keeps the lays and pours in its scene, on its own clock', () => {
+    const a = new Simulation(module, { lattice: 'ring:10', seed: 5 });
+    a.layIngredient('egg', 30e-6, [-0.05, 0], 0.05);
+    a.advance(0.5); // before the recording
+    a.startRecording('egg laid, ham poured while recording');
+    a.advance(0.25);
+    a.pourIngredient('ham', 20e-6, [0.02, 0], 0.04);
+    a.advance(1);
+    const text = a.stopRecording();
+    const scene = a.parseRecording(text).header.scene as { ingredients: { name: string; time_s?: number }[] };
+    expect(scene.ingredients.map((g) => g.name)).toEqual(['egg', 'ham']);
+    expect(scene.ingredients[0]!.time_s).toBeUndefined();
+    // Poured before the 31st recorded step (the first sample is the pose after the first one).
+    expect(scene.ingredients[1]!.time_s).toBeCloseTo(0.25 - 1 / 120, 6);
+    const b = new Simulation(module, { lattice: 'ring:10', seed: 5 });
+    b.replay(text);
+    expect(b.ingredientVolume('egg', 'everywhere')).toBeCloseTo(30e-6, 15);
+    expect(Math.abs(b.ingredientVolume('ham', 'everywhere') - 20e-6) / 20e-6).toBeLessThan(1e-9);
+    expect(b.ingredientVolume('ham', 'pan')).toBeGreaterThan(19e-6); // landed in the pan
+    a.dispose();
+    b.dispose();
+  });
+
   it('takes up a tool', () => {
     const sim = new Simulation(module, { lattice: 'ring:10' });
     expect(sim.tool).toBeNull();
