@@ -16,7 +16,8 @@ import { Body, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
-import { slideOnsetRad } from './input/keyboard';
+import { slideOnsetRad, type PourName } from './input/keyboard';
+import { toast } from './ui/messages';
 import { makeEnvironment, makeKitchenTextures } from './scene/kitchen';
 import { ToolView } from './scene/tool-mesh';
 import { makeRiceTextures } from './scene/textures';
@@ -39,6 +40,12 @@ import { startReplay, toggleRecording } from './app/recording-control';
 import { sceneSettingsOf, type SceneSettings } from './recording/scene';
 import { XrSession } from './app/xr-session';
 import { buildButtons, buildStudyPanel, updateHud, type FrameStats } from './app/hud-control';
+
+/** A pour from the keys or the panel: 40 mL over a 4 cm disc near the pan's middle (pan frame, m). */
+export const POUR_VOLUME_M3 = 40e-6;
+export const POUR_RADIUS_M = 0.04;
+/** Each ingredient a little off the middle, so that two pours do not land on one spot. */
+export const POUR_AT: Record<PourName, [number, number]> = { egg: [0.03, 0.02], scallion: [-0.02, 0.03], ham: [0.01, -0.03] };
 
 export interface AppOptions {
   quality: Quality;
@@ -80,6 +87,8 @@ export class App {
   private contextLost = false;
   private platingAt = -Infinity;
   private signature = '';
+  /** Pours asked for by a key or a button since the last frame (the frame pours them). */
+  private readonly pourRequests: PourName[] = [];
   /** Adaptive drawing quality (never the simulation's lattice). */
   readonly quality: AdaptiveQuality;
   /**
@@ -114,6 +123,7 @@ export class App {
     this.devices = new Devices(this.control, this.stage.renderer.domElement);
     this.devices.xr.onSecondary = () => this.resetRice();
     this.devices.keyboard.onRefill = () => this.resetRice();
+    this.devices.keyboard.onPour = (name) => this.requestPour(name);
     this.devices.xr.onPrimary = () => this.study.primary();
     this.stepping = new Stepping(this);
     this.rebuild();
@@ -125,6 +135,10 @@ export class App {
       reset: () => this.resetRice(),
       level: () => this.control.level(),
       shadows: () => this.applyShadows(),
+      pour: (name) => this.requestPour(name),
+      tint: () => {
+        for (const w of this.worlds) w.view.tintKind = this.tintKind();
+      },
       quality: () => {
         const pin = this.settings.qualityPin ?? -1;
         this.quality.pin(pin >= 0 ? pin : null);
@@ -248,7 +262,10 @@ export class App {
     this.driver.snapTo({ p: [...PAN_REST_POSITION], q: [0, 0, 0, 1] });
     this.stepper.reset();
     this.stepping.error = null;
-    for (const w of this.worlds) w.view.update();
+    for (const w of this.worlds) {
+      w.view.tintKind = this.tintKind();
+      w.view.update();
+    }
   }
 
   private frame(time: number, xrFrame?: XRFrame): void {
@@ -270,6 +287,9 @@ export class App {
       if (nudge !== 0) this.study.nudgeScore(nudge);
     }
 
+    // Pours asked for since the last frame (keys, the panel's buttons), before the steps.
+    for (const name of this.pourRequests.splice(0)) this.pourNow(name);
+
     // 2. fixed simulation steps
     const t0 = performance.now();
     this.driver.beginFrame(this.stepper.stepsFor(dt));
@@ -287,6 +307,36 @@ export class App {
     }
     updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene);
     this.stage.render(presenting ? [this.primary.scene] : this.worlds.map((w) => w.scene));
+  }
+
+  /** Asks for a pour of `name` into the pan (an event handler's part: the frame pours it). */
+  requestPour(name: PourName): void {
+    this.pourRequests.push(name);
+  }
+
+  /** The kind the "colour rice by egg share" view tints by, or null. */
+  private tintKind(): number | null {
+    return this.settings.tintByEgg ? this.module.ingredientKind('egg') : null;
+  }
+
+  /**
+   * Pours POUR_VOLUME_M3 of `name` into every world's pan (the model drops it 5 cm above the
+   * rim; it lands and mixes in). Not during a replay (the recording's scene has its own); a
+   * pour the model refuses (the pan is full) is said in a toast.
+   */
+  private pourNow(name: PourName): void {
+    if (this.stepping.replay) {
+      toast(`Not during a replay: ${name} would change the recording's run. Stop it first (Backspace).`, 4000);
+      return;
+    }
+    const kind = this.module.ingredientKind(name);
+    const [x, z] = POUR_AT[name];
+    try {
+      for (const w of this.worlds) w.sim.pourIngredient(kind, POUR_VOLUME_M3, x, z, POUR_RADIUS_M);
+      toast(`Pouring ${POUR_VOLUME_M3 * 1e6} mL of ${name} into the pan.`, 2000);
+    } catch (e) {
+      toast(`Cannot pour ${name}: ${(e as Error).message}`, 6000);
+    }
   }
 
   /** The plating lesson's measure (issue 10) from the plate heap's rice heights (also for e2e/15-plating-pile-height). */

@@ -106,6 +106,17 @@ export interface FrameStats {
   simPerReal: number;
 }
 
+/** Each ingredient now in the pan (above a drop's worth) with its Lacey index there. */
+export function ingredientsInPan(w: World): { name: string; lacey: number; colour: number }[] {
+  const out: { name: string; lacey: number; colour: number }[] = [];
+  for (const p of w.sim.module.ingredientPresets) {
+    if (p.kind === 0 || w.sim.ingredientField(p.kind) < 0) continue;
+    if (!(w.sim.ingredientVolume(p.kind, Body.Pan) > 1e-9)) continue;
+    out.push({ name: p.name, lacey: w.sim.ingredientLacey(p.kind, Body.Pan), colour: p.colour });
+  }
+  return out;
+}
+
 /** The HUD's line for the frame at `now` (ms): volumes, timing, model, device, replay/recording. */
 export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping, control: PanControl, stats: FrameStats, now: number, afterRecording = false): void {
   const w = worlds[0]!;
@@ -130,6 +141,7 @@ export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping
       device: control.lastDevice,
       simTime: w.sim.time(),
       status,
+      ingredients: ingredientsInPan(w),
     },
     now,
   );

@@ -4,7 +4,7 @@
  * opens the file with the model's parser and asks it for each step's pose (app/stepping.ts).
  */
 import type GUI from 'lil-gui';
-import type { ChahanModule, ModelRecording } from '../wasm/chahan';
+import type { ChahanModule, ModelRecording, SceneIngredient } from '../wasm/chahan';
 import type { ToolKindCode } from '../input/tool-control';
 import type { PanDriver } from '../input/pan-driver';
 import { Recorder } from '../recording/recorder';
@@ -48,8 +48,10 @@ export function toggleRecording(app: RecordingHost): string {
     return '● Record';
   }
   s.stopReplay();
-  // The scene as the model runs it (its model, lattice, parameters...), so the file replays in it.
-  s.recorder = new Recorder(app.module, app.worlds[0]!.sim.sceneJson(1 / SIM_DT));
+  // The scene as the model runs it (its model, lattice, parameters...), so the file replays in
+  // it; read again when the file is written for the ingredients laid and poured (the model's
+  // write_scene lists them; the Recorder puts the pours on the recording's clock).
+  s.recorder = new Recorder(app.module, () => app.worlds[0]!.sim.sceneJson(1 / SIM_DT));
   return '■ Stop & download';
 }
 
@@ -89,15 +91,16 @@ export function startReplay(app: RecordingHost, text: string, name: string): voi
   app.userScene = user;
   app.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
   const first = rec.poseAt(0);
-  const firstTool = rec.toolPoseAt(0);
   const tool: ToolKindCode = rec.toolKind;
+  const pours: SceneIngredient[][] = [];
   try {
     for (const w of app.worlds) w.sim.reset(app.settings.seed);
     // The scene's parameters: rebuild() skips them when nothing structural changed.
     if (!Number.isNaN(app.settings.reposeDeg)) app.applyParams();
     for (const w of app.worlds) {
-      w.sim.teleport(first);
-      if (tool !== 0) w.sim.setTool(tool, firstTool!);
+      // The first pose at rest, the tool, the scene's laid ingredients (the egg on one side);
+      // its pours come at their times (app/stepping.ts).
+      pours.push(rec.begin(w.sim));
       w.view.update();
     }
   } catch (e) {
@@ -106,7 +109,7 @@ export function startReplay(app: RecordingHost, text: string, name: string): voi
     app.resetRice();
     return;
   }
-  app.stepping.replay = { recording: rec, k: 0, steps: rec.stepCount(1 / SIM_DT), name, tool };
+  app.stepping.replay = { recording: rec, k: 0, steps: rec.stepCount(1 / SIM_DT), name, tool, pours };
   app.driver.snapTo(first);
   const also = notes.length > 0 ? ` (${notes.join('; ')})` : '';
   toast(`Replaying ${name} (${rec.duration.toFixed(1)} s)${also}.`, 4000);

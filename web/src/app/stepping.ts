@@ -6,7 +6,7 @@
  * A replay steps as crates/chahan/src/replay.rs does: the pose after step k is the model's
  * Recording::pose_at(k·dt) (through ModelRecording), the tool's pose is set before the step.
  */
-import type { ModelRecording, Pose, Volumes } from '../wasm/chahan';
+import { ModelRecording, type Pose, type SceneIngredient, type Volumes } from '../wasm/chahan';
 import type { PanControl } from '../input/pan-control';
 import type { PanDriver } from '../input/pan-driver';
 import type { ToolControl, ToolKindCode } from '../input/tool-control';
@@ -24,6 +24,8 @@ export interface LiveReplay {
   name: string;
   /** The recording's tool (0: none): the hand's tool is ignored while it replays. */
   tool: ToolKindCode;
+  /** Per world: the scene's pours still to come (poured before the step they fall in, as replay.rs). */
+  pours: SceneIngredient[][];
 }
 
 /** What the stepping reads and drives (the App). */
@@ -65,9 +67,12 @@ export class Stepping {
     let replayedTool: Pose | null = null;
     const replaying = this.replay !== null;
     let finished: { name: string; steps: number } | null = null;
+    /** The replay whose scene pours are due before this step (kept past its last step's stop). */
+    let pourFrom: LiveReplay | null = null;
     if (this.replay) {
       // As crates/chahan/src/replay.rs: the tool's pose, then the step to the pan's pose at k·dt.
       const r = this.replay;
+      pourFrom = r;
       const t = ++r.k * h;
       pose = r.recording.poseAt(t);
       if (r.tool !== 0) replayedTool = r.recording.toolPoseAt(t);
@@ -90,6 +95,10 @@ export class Stepping {
         else if (replaying) continue;
         else if (w.sim.tool().kind !== toolControl.kind) w.sim.setTool(toolControl.kind, tool);
         else if (toolControl.kind !== 0) w.sim.setToolPose(tool);
+      }
+      if (pourFrom) {
+        const r = pourFrom;
+        worlds.forEach((w, i) => r.pours[i] && ModelRecording.pourDue(w.sim, r.pours[i], r.k, h));
       }
       for (const w of worlds) w.sim.step(h, pose);
       if (finished) {

@@ -2,7 +2,8 @@
  * Keyboard: key events only record when each key went down and up; poll() (called by the frame
  * function once per frame) turns the time each key was held since the last poll into PanControl
  * changes. Holding a tilt key keeps tilting; the tilt stays when the key is released (so a pour
- * can be held), R levels the pan (the rice stays), Backspace refills the pan and levels it.
+ * can be held), R levels the pan (the rice stays), Backspace refills the pan and levels it, Y / O / P
+ * pour egg, scallion or ham into the pan (handed to the App from poll(), like a refill).
  *
  * Eased tilt (controls a beginner can hold): a held tilt key turns the pan at KEY_TILT_RATE
  * until the tilt nears the angle where the rice starts to slide on the floor (the friction
@@ -68,10 +69,15 @@ export const KEY_HELP: [string, string][] = [
   ['Q / E', 'lift / lower the pan'],
   ['Space (hold)', 'shake (toss)'],
   ['T', "one chef's toss (Ko & Hu 2020)"],
+  ['Y / O / P', 'pour 40 mL of egg / scallion (onion) / ham into the pan'],
   ['R', 'level the pan (keeps the rice)'],
   ['Backspace', 'refill: fresh rice, pan levelled'],
   ['Mouse/touch drag', 'tilt; right-drag/two fingers orbit the view'],
 ];
+
+/** The ingredients the pour keys drop into the pan (the model's preset names). */
+export type PourName = 'egg' | 'scallion' | 'ham';
+const POUR_KEYS: Record<string, PourName> = { KeyY: 'egg', KeyO: 'scallion', KeyP: 'ham' };
 
 type KeyEventLike = Pick<KeyboardEvent, 'code' | 'shiftKey' | 'target' | 'preventDefault' | 'repeat' | 'timeStamp'>;
 
@@ -97,6 +103,9 @@ export class KeyboardInput {
   private ease: TiltEase = keyTiltEase(DEFAULT_SLIDE_ONSET_RAD);
   /** Backspace: fresh rice in a level pan (the App's resetRice). Called from poll(). */
   onRefill: (() => void) | null = null;
+  /** Y / O / P pressed: pour that ingredient into the pan (the App's requestPour). Called from poll(). */
+  onPour: ((name: PourName) => void) | null = null;
+  private readonly pourRequests: PourName[] = [];
   private detach: (() => void) | null = null;
 
   /** `clock` is the poll's clock (performance.now() in the app), ms. */
@@ -145,6 +154,12 @@ export class KeyboardInput {
   onKeyDown(e: KeyEventLike): void {
     this.shift = e.shiftKey === true;
     if (isTextField(e.target)) return;
+    const pour = POUR_KEYS[e.code];
+    if (pour) {
+      e.preventDefault();
+      if (!e.repeat) this.pourRequests.push(pour); // one pour per press, not per auto-repeat
+      return;
+    }
     const code = this.normalise(e.code);
     if (code === null) return;
     e.preventDefault(); // arrows/space would scroll the page, Backspace might navigate
@@ -206,6 +221,10 @@ export class KeyboardInput {
     if (this.tossRequested) {
       this.tossRequested = false;
       control.requestToss('keyboard');
+    }
+    for (const name of this.pourRequests.splice(0)) {
+      this.onPour?.(name);
+      control.lastDevice = 'keyboard';
     }
     const since = this.lastPoll;
     this.lastPoll = now;

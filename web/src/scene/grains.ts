@@ -8,8 +8,11 @@
  * (fried rice does cook into clumps), each grain at its real size. Either way it reads as rice
  * and occupies the volume the model means.
  *
- * Orientation and tint are chosen by hashing the particle's index, so the same index keeps its
- * look from frame to frame (no flicker while the model updates). Matrices are written straight
+ * What a particle is drawn as is the model's: its kind (0 rice, 1 egg, 2 scallion, 3 ham; the
+ * *_kinds views, issue 18) picks the geometry (a rice clump; flattened irregular egg bits;
+ * scallion rings; ham dice) and the per-instance colour (the model's preset colour, the rice's
+ * own palette). Orientation and tint jitter are chosen by hashing the particle's index, so the
+ * same index keeps its look from frame to frame (no flicker while the model updates). Matrices are written straight
  * into instanceMatrix.array (no Object3D per grain).
  */
 import * as THREE from 'three';
@@ -37,25 +40,35 @@ const RICE_TINTS: Tint[] = [
   { color: new THREE.Color('#d3a055'), weight: 0.24 },
   { color: new THREE.Color('#b57c3b'), weight: 0.14 },
 ];
-/** Whole-grain palette for single grains (fine lattices): rice plus the mix-ins. */
-const SINGLE_TINTS: Tint[] = [
-  ...RICE_TINTS.map((t) => ({ color: t.color, weight: t.weight * 0.88 })),
-  { color: new THREE.Color('#f2bb26'), weight: 0.08 }, // egg
-  { color: new THREE.Color('#5f9f32'), weight: 0.025 }, // spring onion
-  { color: new THREE.Color('#c64a4c'), weight: 0.015 }, // char siu / carrot
-];
-const EGG = [new THREE.Color('#f6c62e'), new THREE.Color('#f9dc6a')];
-const ONION = [new THREE.Color('#4f8f2a'), new THREE.Color('#8cc05a')];
-const PORK = new THREE.Color('#a5473c');
+/** Whole-grain palette for single grains of rice (fine lattices). */
+const SINGLE_TINTS: Tint[] = RICE_TINTS;
 
+/** The geometry a kind is drawn with (its preset's shape, chahan_ingredient_shape). */
 export type MixIn = 'none' | 'egg' | 'onion' | 'pork';
-/** Share of clumps with each mix-in. */
-const MIX_INS: { kind: MixIn; weight: number }[] = [
-  { kind: 'none', weight: 0.72 },
-  { kind: 'egg', weight: 0.18 },
-  { kind: 'onion', weight: 0.07 },
-  { kind: 'pork', weight: 0.03 },
-];
+const SHAPE_MIX_IN: Record<string, MixIn> = { grain: 'none', bits: 'egg', ring: 'onion', cube: 'pork' };
+
+/** How a kind is drawn: its geometry and colour (0xRRGGBB; rice keeps its palette). */
+export interface KindStyle {
+  mixIn: MixIn;
+  colour: number;
+}
+
+/** Styles for the model's presets (ChahanModule.ingredientPresets), by kind. */
+export function kindStyles(presets: readonly { kind: number; colour: number; shape: string }[]): KindStyle[] {
+  const out = presets.map((p) => ({ mixIn: p.kind === 0 ? ('none' as MixIn) : (SHAPE_MIX_IN[p.shape] ?? 'egg'), colour: p.colour }));
+  return out.length > 0 ? out : [{ mixIn: 'none', colour: 0xffffff }];
+}
+
+/**
+ * Single-grain scales (x, y, z of the grain's 1 × 1 × 2 ellipsoid) of a kind on fine lattices: a
+ * flat egg bit, a thin disc of scallion, a cube-ish dice of ham.
+ */
+const SINGLE_SCALE: Record<MixIn, [number, number, number]> = {
+  none: [1, 1, 1],
+  egg: [1.3, 0.45, 1.1],
+  onion: [1.2, 0.3, 0.6],
+  pork: [1, 1.1, 0.55],
+};
 
 export function hash01(i: number, salt: number): number {
   let h = (Math.imul(i ^ salt, 0x9e3779b1) ^ 0x85ebca6b) >>> 0;
@@ -113,41 +126,55 @@ export function particleGeometry(nominalD: number, seed = 1, lowPoly = false, mi
     q.setFromEuler(e);
     return r;
   };
-  for (let k = 0; k < n; k++) {
-    const r = place(k, 0, w);
-    m.compose(v, q, sc.set(w, w, l));
-    const g = base.clone().applyMatrix4(m);
-    paint(g, pickTint(r(7), RICE_TINTS).clone().offsetHSL(0, 0, (r(8) - 0.5) * 0.06));
-    parts.push(g);
-  }
-  if (mixIn === 'egg') {
-    // One or two soft, irregular scrambled-egg pieces on top.
-    for (let k = 0; k < 2; k++) {
-      const r = place(100 + k, 17, w * 0.8);
-      v.y += w * 0.6;
-      m.compose(v, q, sc.set(w * (2 + r(9)), w * 0.9, w * (1.6 + r(10))));
+  // A particle of an ingredient is that ingredient (the model draws each particle as one
+  // kind): a few pieces, painted white and lightly shaded, coloured by the instance.
+  const shade = (r: (s: number) => number) => new THREE.Color(1, 1, 1).multiplyScalar(0.88 + 0.12 * r(8));
+  if (mixIn === 'none') {
+    for (let k = 0; k < n; k++) {
+      const r = place(k, 0, w);
+      m.compose(v, q, sc.set(w, w, l));
       const g = base.clone().applyMatrix4(m);
-      paint(g, EGG[k % 2]!);
+      paint(g, pickTint(r(7), RICE_TINTS).clone().offsetHSL(0, 0, (r(8) - 0.5) * 0.06));
       parts.push(g);
     }
+  } else if (mixIn === 'egg') {
+    // Soft, irregular, flattened scrambled-egg bits lying over the cell (two or three lobes each).
+    const bits = lowPoly ? 3 : 5;
+    for (let k = 0; k < bits; k++) {
+      const r = place(100 + k, 17, w * 0.7);
+      for (let lobe = 0; lobe < (lowPoly ? 1 : 2); lobe++) {
+        const o = new THREE.Vector3((r(11 + lobe) - 0.5) * w * 1.6, lobe * w * 0.15, (r(13 + lobe) - 0.5) * w * 1.6).applyQuaternion(q);
+        m.compose(v.clone().add(o), q, sc.set(w * (1.8 + 1.2 * r(9 + lobe)), w * (0.55 + 0.25 * r(15)), w * (1.4 + r(10 + lobe))));
+        const g = base.clone().applyMatrix4(m);
+        paint(g, shade(r));
+        parts.push(g);
+      }
+    }
   } else if (mixIn === 'onion') {
-    const r = place(200, 29, w * 0.5);
-    v.y += w * 0.7;
-    const ring = new THREE.TorusGeometry(0.5, 0.16, lowPoly ? 4 : 6, lowPoly ? 8 : 12);
-    ring.rotateX(Math.PI / 2);
-    m.compose(v, q, sc.set(w * 1.5, w * 1.5, w * 1.5));
-    ring.applyMatrix4(m);
-    paint(ring, ONION[r(9) < 0.5 ? 0 : 1]!);
-    parts.push(ring);
-  } else if (mixIn === 'pork') {
-    // A small diced piece of char siu.
-    place(300, 41, w);
-    v.y += w * 0.5;
-    const cube = new THREE.BoxGeometry(1, 1, 1);
-    m.compose(v, q, sc.set(w * 1.1, w * 0.8, w * 1.3));
-    cube.applyMatrix4(m);
-    paint(cube, PORK);
-    parts.push(cube);
+    // Sliced scallion: thin green rings lying flat.
+    const rings = lowPoly ? 2 : 4;
+    for (let k = 0; k < rings; k++) {
+      const r = place(200 + k, 29, w * 0.5);
+      const ring = new THREE.TorusGeometry(0.5, 0.2, lowPoly ? 3 : 5, lowPoly ? 8 : 12);
+      ring.rotateX(Math.PI / 2);
+      const d = w * (1.5 + 0.6 * r(9));
+      m.compose(v, q, sc.set(d, d * 0.9, d));
+      ring.applyMatrix4(m);
+      paint(ring, shade(r).lerp(new THREE.Color(1.1, 1.15, 1.1), r(10) * 0.5)); // paler and darker rings
+      parts.push(ring);
+    }
+  } else {
+    // Diced ham.
+    const dice = lowPoly ? 2 : 4;
+    for (let k = 0; k < dice; k++) {
+      const r = place(300 + k, 41, w * 1.2);
+      const cube = new THREE.BoxGeometry(1, 1, 1);
+      const d = w * (1.2 + 0.5 * r(9));
+      m.compose(v, q, sc.set(d, d * 0.9, d * 1.1));
+      cube.applyMatrix4(m);
+      paint(cube, shade(r));
+      parts.push(cube);
+    }
   }
   const merged = mergeGeometries(parts.map((p) => (p.index ? p.toNonIndexed() : p)), false);
   parts.forEach((p) => p.dispose());
@@ -164,6 +191,8 @@ function paint(g: THREE.BufferGeometry, c: THREE.Color): void {
 }
 
 export interface GrainOptions {
+  /** How each kind is drawn (kindStyles of the model's presets); default: rice only. */
+  kinds?: readonly KindStyle[];
   /** Typical particle diameter, m (the body's lattice spacing). */
   nominalDiameter: number;
   /** 'rest': heading only (clumps keep lying flat); 'tumble': any orientation (in the air). */
@@ -182,7 +211,7 @@ export type KeyMode = 'index' | 'position';
 /** The container's inside, body-local m: particles are kept within it (clumps are wide). */
 export type Bounds = { kind: 'round'; radius: number } | { kind: 'box'; minX: number; maxX: number; minZ: number; maxZ: number } | null;
 
-/** One instanced mesh per geometry variant (plain clump, with egg, with spring onion). */
+/** One instanced mesh per geometry variant (one per kind: rice clump, egg bits, scallion rings, ham dice). */
 class Variant {
   mesh: THREE.InstancedMesh;
   capacity = 0;
@@ -260,9 +289,14 @@ export class GrainInstances {
   private readonly basis = new Float32Array(9 * LOOKS);
   private readonly tint = new Float32Array(3 * LOOKS);
   private readonly jitter = new Float32Array(2 * LOOKS);
-  private readonly variantOf = new Uint8Array(LOOKS);
   private readonly material: THREE.MeshStandardMaterial;
   private readonly single: boolean;
+  private readonly styles: readonly KindStyle[];
+  /** Per kind: its colour (linear RGB) and, for single grains, its shape's scales. */
+  private readonly kindColour: Float32Array;
+  private readonly kindScale: Float32Array;
+  /** Instances drawn per kind by the last update (tests: egg is drawn as egg). */
+  readonly drawnByKind: number[];
   /**
    * Share of the particles drawn (adaptive quality): a particle is drawn when its look's fixed
    * hash is below it, so the same particles stay drawn from frame to frame (no flicker).
@@ -280,9 +314,21 @@ export class GrainInstances {
     const first = particleGeometry(opts.nominalDiameter, opts.salt + 1, opts.lowPoly, 'none');
     this.grainsPerParticle = first.grains;
     this.single = first.grains === 1;
+    this.styles = opts.kinds ?? [{ mixIn: 'none', colour: 0xffffff }];
+    this.kindColour = new Float32Array(3 * this.styles.length);
+    this.kindScale = new Float32Array(3 * this.styles.length);
+    this.drawnByKind = this.styles.map(() => 0);
+    const c = new THREE.Color();
+    this.styles.forEach((st, k) => {
+      if (st.mixIn === 'none') c.setRGB(1, 1, 1);
+      else c.setHex(st.colour); // sRGB hex → the renderer's linear working space
+      this.kindColour.set([c.r, c.g, c.b], 3 * k);
+      this.kindScale.set(SINGLE_SCALE[st.mixIn], 3 * k);
+    });
+    // One geometry for all kinds (single grains: the kind's colour and scale), or one per kind.
     const geometries = this.single
       ? [first.geometry]
-      : [first.geometry, ...MIX_INS.slice(1).map((mi, k) => particleGeometry(opts.nominalDiameter, opts.salt + 2 + k, opts.lowPoly, mi.kind).geometry)];
+      : [first.geometry, ...this.styles.slice(1).map((st, k) => particleGeometry(opts.nominalDiameter, opts.salt + 2 + k, opts.lowPoly, st.mixIn).geometry)];
     this.variants = geometries.map((g) => new Variant(g, this.material, parent, opts.castShadow, initialCapacity));
     this.makeLooks();
     for (let i = 0; i < LOOKS; i++) this.keep[i] = hash01(i, opts.salt * 31 + 17);
@@ -304,7 +350,6 @@ export class GrainInstances {
     const e = new THREE.Euler();
     const c = new THREE.Color();
     const salt = this.opts.salt;
-    const total = MIX_INS.reduce((s, x) => s + x.weight, 0);
     for (let i = 0; i < LOOKS; i++) {
       const r = (s: number) => hash01(i, salt * 7919 + s);
       if (this.opts.orientation === 'tumble' || this.single) e.set(r(1) * Math.PI * 2, r(2) * Math.PI * 2, r(3) * Math.PI * 2);
@@ -323,16 +368,6 @@ export class GrainInstances {
       // lattice's regular rings without moving the rice anywhere the model did not put it.
       this.jitter[2 * i] = (r(7) - 0.5) * 0.45;
       this.jitter[2 * i + 1] = (r(8) - 0.5) * 0.45;
-      let u = r(9) * total;
-      let vi = 0;
-      for (let k = 0; k < MIX_INS.length; k++) {
-        if (u < MIX_INS[k]!.weight) {
-          vi = k;
-          break;
-        }
-        u -= MIX_INS[k]!.weight;
-      }
-      this.variantOf[i] = this.single ? 0 : vi;
     }
   }
 
@@ -340,9 +375,10 @@ export class GrainInstances {
    * Draws `count` particles from `data` (x, y, z, diameter each, in the parent's frame).
    * keyMode 'position': the look follows the particle's lattice position (EP particles: the list
    * is re-packed every step, so an index would hand a look to another point); 'index': the look
-   * follows the list index (free-fall particles keep their slot while in the air).
+   * follows the list index (free-fall particles keep their slot while in the air). `kinds`:
+   * one byte per particle, the kind the model draws it as (the *_kinds view); none: all rice.
    */
-  update(data: Float32Array, count: number, keyMode: KeyMode, spacing: number, bounds: Bounds = null): void {
+  update(data: Float32Array, count: number, keyMode: KeyMode, spacing: number, bounds: Bounds = null, kinds?: Uint8Array): void {
     const vs = this.variants;
     for (const v of vs) {
       v.ensure(count); // worst case: all in one variant
@@ -352,6 +388,11 @@ export class GrainInstances {
     const inv = spacing > 0 ? 4 / spacing : 0;
     const jitter = keyMode === 'position' && !this.single;
     const share = this.drawShare;
+    const nKinds = this.styles.length;
+    const kc = this.kindColour;
+    const ks = this.kindScale;
+    const drawn = this.drawnByKind;
+    drawn.fill(0);
     for (let i = 0; i < count; i++) {
       const x = data[4 * i]!;
       const y = data[4 * i + 1]!;
@@ -359,15 +400,25 @@ export class GrainInstances {
       const d = data[4 * i + 3]!;
       const key = keyMode === 'index' ? i & (LOOKS - 1) : (Math.imul(Math.round(x * inv), 73856093) ^ Math.imul(Math.round(z * inv), 19349663)) & (LOOKS - 1);
       if (share < 1 && this.keep[key]! >= share) continue;
-      const v = vs[this.variantOf[key]!]!;
+      const raw = kinds ? kinds[i]! : 0;
+      const kind = raw < nKinds ? raw : 0;
+      const v = vs[this.single ? 0 : kind]!;
       const j = v.count++;
-      if (v.keys[j] !== key) {
-        v.keys[j] = key;
-        v.colours[3 * j] = this.tint[3 * key]!;
-        v.colours[3 * j + 1] = this.tint[3 * key + 1]!;
-        v.colours[3 * j + 2] = this.tint[3 * key + 2]!;
+      drawn[kind]!++;
+      // The slot's look: the particle's key, and in the single-grain mesh its kind too.
+      const look = this.single ? key + LOOKS * kind : key;
+      if (v.keys[j] !== look) {
+        v.keys[j] = look;
+        // Rice: its palette (single grains) or white (clumps carry theirs); others their colour.
+        const rice = kind === 0;
+        v.colours[3 * j] = rice ? this.tint[3 * key]! : kc[3 * kind]! * (0.6 + 0.4 * this.tint[3 * key]!);
+        v.colours[3 * j + 1] = rice ? this.tint[3 * key + 1]! : kc[3 * kind + 1]! * (0.6 + 0.4 * this.tint[3 * key + 1]!);
+        v.colours[3 * j + 2] = rice ? this.tint[3 * key + 2]! : kc[3 * kind + 2]! * (0.6 + 0.4 * this.tint[3 * key + 2]!);
         v.coloursChanged = true;
       }
+      const sl = this.single ? ks[3 * kind]! : 1;
+      const st = this.single ? ks[3 * kind + 1]! : 1;
+      const sw = this.single ? ks[3 * kind + 2]! : 1;
       const out = v.mesh.instanceMatrix.array as Float32Array;
       let px = jitter ? x + this.jitter[2 * key]! * d : x;
       let pz = jitter ? z + this.jitter[2 * key + 1]! * d : z;
@@ -388,17 +439,17 @@ export class GrainInstances {
       }
       const o = 16 * j;
       const k = 9 * key;
-      out[o] = b[k]! * d;
-      out[o + 1] = b[k + 1]! * d;
-      out[o + 2] = b[k + 2]! * d;
+      out[o] = b[k]! * d * sl;
+      out[o + 1] = b[k + 1]! * d * sl;
+      out[o + 2] = b[k + 2]! * d * sl;
       out[o + 3] = 0;
-      out[o + 4] = b[k + 3]! * d;
-      out[o + 5] = b[k + 4]! * d;
-      out[o + 6] = b[k + 5]! * d;
+      out[o + 4] = b[k + 3]! * d * st;
+      out[o + 5] = b[k + 4]! * d * st;
+      out[o + 6] = b[k + 5]! * d * st;
       out[o + 7] = 0;
-      out[o + 8] = b[k + 6]! * d;
-      out[o + 9] = b[k + 7]! * d;
-      out[o + 10] = b[k + 8]! * d;
+      out[o + 8] = b[k + 6]! * d * sw;
+      out[o + 9] = b[k + 7]! * d * sw;
+      out[o + 10] = b[k + 8]! * d * sw;
       out[o + 11] = 0;
       out[o + 12] = px;
       out[o + 13] = y;

@@ -14,6 +14,14 @@ import type { RiceTextures } from './textures';
 const EMPTY_BELOW_M = 0.0006;
 /** The mesh floats this far above the floor so that thin films do not z-fight with it. */
 const LIFT_M = 0.0004;
+/** "Colour rice by share": the tint is full at this share (mixed egg is ~6 % of the rice, laid ~30 %). */
+export const TINT_FULL_SHARE = 0.25;
+
+/** A share tint: white at 0, `colour` (linear RGB) at TINT_FULL_SHARE and above. */
+export interface ShareTint {
+  share: Float64Array;
+  colour: THREE.Color;
+}
 
 /** Patches a built-in material so fragments where vFill < 0.5 (no rice) are discarded. */
 function patchFillDiscard(m: THREE.Material, key: string): void {
@@ -45,6 +53,8 @@ export function makeRiceMaterial(tex: RiceTextures): THREE.MeshStandardMaterial 
     metalness: 0.0,
     color: 0xffffff,
     side: THREE.FrontSide,
+    // Per-vertex tint (white unless the view colours the rice by an ingredient's share).
+    vertexColors: true,
   });
   patchFillDiscard(m, 'chahan-rice');
   return m;
@@ -58,6 +68,8 @@ export class HeightfieldMesh {
   private position = new Float32Array(0);
   private normal = new Float32Array(0);
   private fill = new Float32Array(0);
+  private colour = new Float32Array(0);
+  private tinted = false;
 
   constructor(
     material: THREE.Material,
@@ -72,7 +84,8 @@ export class HeightfieldMesh {
     if (depthMaterial) this.mesh.customDepthMaterial = depthMaterial;
   }
 
-  update(frame: BodyFrame): void {
+  /** `tint`: colour the rice by an ingredient's share per point (the view toggle), or plain white. */
+  update(frame: BodyFrame, tint: ShareTint | null = null): void {
     const n = frame.count;
     const triCount = frame.triangles.length / 3;
     if (n !== this.count) this.rebuild(frame);
@@ -90,6 +103,20 @@ export class HeightfieldMesh {
     }
     computeNormals(pos, this.geometry.index!.array as Uint32Array, this.normal);
     const g = this.geometry;
+    if (tint || this.tinted) {
+      const col = this.colour;
+      if (tint && tint.share.length === n) {
+        const { r, g: gg, b } = tint.colour;
+        for (let i = 0; i < n; i++) {
+          const u = Math.min(1, Math.max(0, tint.share[i]! / TINT_FULL_SHARE));
+          col[3 * i] = 1 + (r - 1) * u;
+          col[3 * i + 1] = 1 + (gg - 1) * u;
+          col[3 * i + 2] = 1 + (b - 1) * u;
+        }
+      } else col.fill(1);
+      this.tinted = tint !== null;
+      (g.getAttribute('color') as THREE.BufferAttribute).needsUpdate = true;
+    }
     (g.getAttribute('position') as THREE.BufferAttribute).needsUpdate = true;
     (g.getAttribute('normal') as THREE.BufferAttribute).needsUpdate = true;
     (g.getAttribute('aFill') as THREE.BufferAttribute).needsUpdate = true;
@@ -102,6 +129,8 @@ export class HeightfieldMesh {
     this.position = new Float32Array(3 * n);
     this.normal = new Float32Array(3 * n);
     this.fill = new Float32Array(n);
+    this.colour = new Float32Array(3 * n).fill(1);
+    this.tinted = false;
     const uv = new Float32Array(2 * n);
     for (let i = 0; i < n; i++) {
       // Planar mapping in body-local metres: the texture keeps its real-world grain size.
@@ -112,6 +141,7 @@ export class HeightfieldMesh {
     g.setAttribute('position', new THREE.BufferAttribute(this.position, 3).setUsage(THREE.DynamicDrawUsage));
     g.setAttribute('normal', new THREE.BufferAttribute(this.normal, 3).setUsage(THREE.DynamicDrawUsage));
     g.setAttribute('aFill', new THREE.BufferAttribute(this.fill, 1).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('color', new THREE.BufferAttribute(this.colour, 3).setUsage(THREE.DynamicDrawUsage));
     g.setAttribute('uv', new THREE.BufferAttribute(uv, 2));
     this.setIndex(frame.triangles, frame.latticeXZ);
   }

@@ -14,9 +14,9 @@ import * as THREE from 'three';
 import { Body, type ChahanSim } from 'chahan';
 import { buildPan, buildPlate } from './containers';
 import type { BodyShape } from 'chahan';
-import { GrainInstances, type Bounds } from './grains';
+import { GrainInstances, kindStyles, type Bounds, type KindStyle } from './grains';
 import { outlineInfo } from './containers';
-import { HeightfieldMesh, makeRiceDepthMaterial, makeRiceMaterial } from './heightfield';
+import { HeightfieldMesh, makeRiceDepthMaterial, makeRiceMaterial, type ShareTint } from './heightfield';
 import type { RiceTextures } from './textures';
 
 export interface SimViewOptions {
@@ -30,13 +30,15 @@ class BodyRig {
   readonly grains: GrainInstances;
   readonly spacing: number;
   readonly bounds: Bounds;
-  constructor(material: THREE.Material, tileM: number, shape: BodyShape, salt: number, opts: SimViewOptions) {
+  /** The ingredient share per point, for the "colour rice by share" tint (reused). */
+  share: Float64Array = new Float64Array(0);
+  constructor(material: THREE.Material, tileM: number, shape: BodyShape, salt: number, opts: SimViewOptions, kinds: readonly KindStyle[]) {
     this.spacing = shape.spacingM;
     this.bounds = boundsOf(shape);
     const spacing = this.spacing;
     this.field = new HeightfieldMesh(material, tileM, makeRiceDepthMaterial());
     this.group.add(this.field.mesh);
-    this.grains = new GrainInstances(this.group, { nominalDiameter: spacing, orientation: 'rest', salt, castShadow: opts.grainShadows, lowPoly: opts.lowPoly });
+    this.grains = new GrainInstances(this.group, { nominalDiameter: spacing, orientation: 'rest', salt, castShadow: opts.grainShadows, lowPoly: opts.lowPoly, kinds });
   }
   setPose(pose: Float64Array): void {
     this.group.position.set(pose[0]!, pose[1]!, pose[2]!);
@@ -87,8 +89,10 @@ export class SimView {
   ) {
     this.root.name = 'sim-view';
     this.material = makeRiceMaterial(tex);
+    // Each grain drawn as the kind the model says (rice, egg, scallion, ham), in its colour.
+    const kinds = kindStyles(sim.module.ingredientPresets);
     this.rigs = [Body.Pan, Body.Plate, Body.Counter].map(
-      (b) => new BodyRig(this.material, tex.tileM, sim.shape(b), 100 * b + 1, opts),
+      (b) => new BodyRig(this.material, tex.tileM, sim.shape(b), 100 * b + 1, opts, kinds),
     );
     for (const r of this.rigs) this.root.add(r.group);
     this.panMesh = buildPan(sim.shape(Body.Pan));
@@ -97,25 +101,44 @@ export class SimView {
     this.plateMesh = buildPlate(sim.shape(Body.Plate), platePose[1]!);
     this.rigs[Body.Plate]!.group.add(this.plateMesh);
     // Free-fall particles leave the pan: same size class as the pan's particles, tumbling.
-    this.ff = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'tumble', salt: 999, castShadow: opts.grainShadows, lowPoly: opts.lowPoly }, 1024);
+    this.ff = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'tumble', salt: 999, castShadow: opts.grainShadows, lowPoly: opts.lowPoly, kinds }, 1024);
     // The tossed heap flies as one sheet (issue 9): its clumps lie flat as they did in the pan
     // (tumbling clumps reach a grain below their centre and stuck through the pan's floor).
-    this.air = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'rest', salt: 4242, castShadow: opts.grainShadows, lowPoly: opts.lowPoly }, 4096);
+    this.air = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'rest', salt: 4242, castShadow: opts.grainShadows, lowPoly: opts.lowPoly, kinds }, 4096);
     this.update();
   }
 
+  /** "Colour rice by share": the ingredient kind whose share tints the rice (null: plain). */
+  tintKind: number | null = null;
+  private readonly tintColour = new THREE.Color();
+
   update(): void {
+    const tintKind = this.tintKind !== null && this.sim.ingredientField(this.tintKind) >= 0 ? this.tintKind : null;
+    if (tintKind !== null) this.tintColour.setHex(this.sim.module.ingredientPresets[tintKind]?.colour ?? 0xf2c230);
     for (const b of [Body.Pan, Body.Plate, Body.Counter]) {
-      const frame = this.sim.body(b);
       const rig = this.rigs[b]!;
+      // The share first: it reads views of its own (none allocates, but keep the frame's last).
+      let tint: ShareTint | null = null;
+      if (tintKind !== null) {
+        rig.share = this.sim.ingredientShare(tintKind, b, rig.share);
+        tint = { share: rig.share, colour: this.tintColour };
+      }
+      const frame = this.sim.body(b);
       rig.setPose(frame.pose);
-      rig.field.update(frame);
-      rig.grains.update(frame.ep, frame.epCount, 'position', rig.spacing, rig.bounds);
+      rig.field.update(frame, tint);
+      rig.grains.update(frame.ep, frame.epCount, 'position', rig.spacing, rig.bounds, frame.epKinds);
     }
     const ff = this.sim.freeFall();
-    this.ff.update(ff.data, ff.count, 'index', 0);
+    this.ff.update(ff.data, ff.count, 'index', 0, null, ff.kinds);
     const air = this.sim.airborne();
-    this.air.update(air.data, air.count, 'index', 0);
+    this.air.update(air.data, air.count, 'index', 0, null, air.kinds);
+  }
+
+  /** Grains drawn per kind (0 rice, 1 egg, …) by the last update: pan, plate, counter, falling, airborne. */
+  drawnKinds(): number[] {
+    const out = this.ff.drawnByKind.map(() => 0);
+    for (const g of [...this.rigs.map((r) => r.grains), this.ff, this.air]) g.drawnByKind.forEach((n, k) => (out[k] = (out[k] ?? 0) + n));
+    return out;
   }
 
   /** Adaptive quality: the share of particles drawn as grains, and whether grains cast shadows. */

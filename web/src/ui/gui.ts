@@ -20,6 +20,8 @@ export interface Settings {
   seed: number;
   riceML: number;
   shadows: boolean;
+  /** View: tint the rice mesh by the egg's share per point (white rice → yellow). */
+  tintByEgg: boolean;
   /** Adaptive quality: −1 adapts to the frame rate, 0..4 pins that level (QUALITY_LEVELS). */
   qualityPin?: number;
   /** What adaptive quality chose (read-only in the panel). */
@@ -40,6 +42,7 @@ export function defaultSettings(qualityPin: number): Settings {
     seed: 1,
     riceML: 800, // the model's default (SimConfig::default)
     shadows: true,
+    tintByEgg: false,
     qualityPin,
     qualityChosen: '',
   };
@@ -57,6 +60,10 @@ export interface GuiCallbacks {
   shadows(): void;
   /** The quality pin changed. */
   quality?(): void;
+  /** Pour an ingredient into the pan (the Y / O / P keys). */
+  pour?(name: 'egg' | 'scallion' | 'ham'): void;
+  /** The "colour rice by egg share" toggle changed. */
+  tint?(): void;
 }
 
 export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
@@ -75,8 +82,17 @@ export function buildGui(settings: Settings, cb: GuiCallbacks): GUI {
   params.add(settings, 'reposeDeg', 10, 60, 0.5).name('angle of repose (°)').onChange(cb.params).listen();
   params.add(settings, 'muStatic', 0, 1.5, 0.01).name('friction μs (floor)').onChange(cb.params).listen();
   params.add(settings, 'muKinetic', 0, 1.5, 0.01).name('friction μk (floor)').onChange(cb.params).listen();
+  if (cb.pour) {
+    // Pours as the keys do: 40 mL dropped into the pan near its middle (the model's pour).
+    const pour = cb.pour;
+    const add = gui.addFolder('Ingredients');
+    add.add({ egg: () => pour('egg') }, 'egg').name('pour egg (Y)');
+    add.add({ scallion: () => pour('scallion') }, 'scallion').name('pour scallion (O)');
+    add.add({ ham: () => pour('ham') }, 'ham').name('pour ham (P)');
+  }
   const view = gui.addFolder('View');
   view.add(settings, 'shadows').name('shadows').onChange(cb.shadows);
+  if (cb.tint) view.add(settings, 'tintByEgg').name('colour rice by egg share').onChange(cb.tint);
   if (settings.qualityPin !== undefined && cb.quality) {
     const levels = Object.fromEntries([['adapt to frame rate', -1], ...QUALITY_LEVELS.map((l, i) => [`pin ${l.name}`, i])]);
     view.add(settings, 'qualityPin', levels).name('drawing quality').onChange(cb.quality);

@@ -22,6 +22,8 @@ export interface HudStats {
   device: string;
   simTime: number;
   status: string;
+  /** The ingredients in the pan and their Lacey mixing index there (NaN where undefined). */
+  ingredients?: { name: string; lacey: number; colour: number }[];
 }
 
 const PARTS = [
@@ -37,6 +39,9 @@ export class Hud {
   readonly buttons: HTMLElement;
   private readonly cells = new Map<string, HTMLElement>();
   private readonly status: HTMLElement;
+  private readonly lacey: HTMLElement;
+  private readonly laceyRow: HTMLElement;
+  private laceyKey = '';
   private readonly error: HTMLElement;
   private last = -Infinity;
 
@@ -52,6 +57,9 @@ export class Hud {
       return h('div', { class: 'row' }, h('span', {}, label), v);
     };
     this.status = h('div', { class: 'status', 'data-testid': 'status' });
+    // Mixing: each ingredient in the pan with its Lacey index (shown only while there is one).
+    this.lacey = h('span', { class: 'num', 'data-testid': 'lacey' });
+    this.laceyRow = h('div', { class: 'row', 'data-testid': 'lacey-row', hidden: true, title: 'Lacey mixing index per ingredient in the pan: 0 unmixed, 1 well mixed' }, h('span', {}, 'mixed (Lacey)'), this.lacey);
     this.error = h('div', { class: 'error', 'data-testid': 'error', role: 'alert' });
     this.root = h(
       'div',
@@ -59,6 +67,7 @@ export class Hud {
       h('div', { class: 'title' }, titleSvg(), ' ', h('b', {}, 'Chahan')),
       h('div', { class: 'sub', 'data-testid': 'model' }),
       ...rows,
+      this.laceyRow,
       h('hr'),
       stat('fps', 'frames per second'),
       stat('ms-step', 'ms per sim step'),
@@ -121,6 +130,23 @@ export class Hud {
     this.set('device', s.device);
     this.set('model', `${s.model} · t = ${s.simTime.toFixed(1)} s`);
     this.status.textContent = s.status;
+    this.setIngredients(s.ingredients ?? []);
+  }
+
+  /** "egg 0.78 · scallion 0.91": a swatch, the name and the index (2 decimals) of each. */
+  private setIngredients(list: { name: string; lacey: number; colour: number }[]): void {
+    const text = (x: number) => (Number.isFinite(x) ? x.toFixed(2) : '–');
+    const key = list.map((g) => `${g.name}:${text(g.lacey)}`).join(' ');
+    if (key === this.laceyKey) return;
+    this.laceyKey = key;
+    this.laceyRow.hidden = list.length === 0;
+    this.lacey.replaceChildren(
+      ...list.flatMap((g, i) => [
+        ...(i > 0 ? [' · '] : []),
+        h('span', { class: 'swatch', style: `background:#${g.colour.toString(16).padStart(6, '0')}` }),
+        h('span', { 'data-testid': `lacey-${g.name}`, 'data-value': String(g.lacey) }, `${g.name} ${text(g.lacey)}`),
+      ]),
+    );
   }
 
   private set(key: string, text: string): void {
