@@ -33,12 +33,12 @@ interface Tint {
   weight: number;
 }
 
-/** Rice grain colours: cream to golden to browned (soy sauce, wok hei). */
+/** Rice grain colours: white to cream to golden where the oil browned it. */
 const RICE_TINTS: Tint[] = [
-  { color: new THREE.Color('#efd597'), weight: 0.3 },
-  { color: new THREE.Color('#e5bd6f'), weight: 0.32 },
-  { color: new THREE.Color('#d3a055'), weight: 0.24 },
-  { color: new THREE.Color('#b57c3b'), weight: 0.14 },
+  { color: new THREE.Color('#f6f0de'), weight: 0.34 },
+  { color: new THREE.Color('#efe2bd'), weight: 0.32 },
+  { color: new THREE.Color('#e4cc93'), weight: 0.22 },
+  { color: new THREE.Color('#c9a061'), weight: 0.12 },
 ];
 /** Whole-grain palette for single grains of rice (fine lattices). */
 const SINGLE_TINTS: Tint[] = RICE_TINTS;

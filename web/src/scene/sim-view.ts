@@ -14,7 +14,11 @@ import * as THREE from 'three';
 import { Body, type ChahanSim } from 'chahan';
 import { buildPan, buildPlate } from './containers';
 import type { BodyShape } from 'chahan';
-import { GrainInstances, kindStyles, type Bounds, type KindStyle } from './grains';
+import { GrainInstances, hash01, kindStyles, type Bounds, type KindStyle } from './grains';
+import type { BodyFrame } from 'chahan';
+
+/** A surface piece shows at a point with this many times the ingredient's share there (capped at 1). */
+export const SURFACE_BIT_GAIN = 2.5;
 import { outlineInfo } from './containers';
 import { HeightfieldMesh, makeRiceDepthMaterial, makeRiceMaterial, type ShareTint } from './heightfield';
 import type { RiceTextures } from './textures';
@@ -32,6 +36,11 @@ class BodyRig {
   readonly bounds: Bounds;
   /** The ingredient share per point, for the "colour rice by share" tint (reused). */
   share: Float64Array = new Float64Array(0);
+  /** Ingredient pieces on the rice's surface, drawn from the shares per point (surfaceBits). */
+  readonly bits: GrainInstances;
+  private bitData = new Float32Array(0);
+  private bitKinds = new Uint8Array(0);
+  private readonly kindShares: Float64Array[] = [];
   constructor(material: THREE.Material, tileM: number, shape: BodyShape, salt: number, opts: SimViewOptions, kinds: readonly KindStyle[]) {
     this.spacing = shape.spacingM;
     this.bounds = boundsOf(shape);
@@ -39,6 +48,51 @@ class BodyRig {
     this.field = new HeightfieldMesh(material, tileM, makeRiceDepthMaterial());
     this.group.add(this.field.mesh);
     this.grains = new GrainInstances(this.group, { nominalDiameter: spacing, orientation: 'rest', salt, castShadow: opts.grainShadows, lowPoly: opts.lowPoly, kinds });
+    this.bits = new GrainInstances(this.group, { nominalDiameter: spacing, orientation: 'rest', salt: salt + 50, castShadow: false, lowPoly: opts.lowPoly, kinds });
+  }
+
+  /**
+   * The ingredients on the rice's surface at rest: existence-probability particles are few
+   * while the rice lies still, so each lattice point with rice also shows one piece of an
+   * ingredient with a chance of SURFACE_BIT_GAIN × its share there (a fixed hash per point: no
+   * flicker), the ingredient's own kind. The model's shares, drawn; nothing is added to them.
+   */
+  surfaceBits(sim: ChahanSim, body: Body, frame: BodyFrame, present: readonly number[]): void {
+    const n = frame.count;
+    if (present.length === 0) {
+      this.bits.update(this.bitData, 0, 'position', this.spacing, this.bounds);
+      return;
+    }
+    if (this.bitData.length < 4 * n) {
+      this.bitData = new Float32Array(4 * n);
+      this.bitKinds = new Uint8Array(n);
+    }
+    present.forEach((k, j) => (this.kindShares[j] = sim.ingredientShare(k, body, this.kindShares[j])));
+    // The model's rice heights say where rice is (a thin even layer is drawn as particles, its
+    // mesh height near 0); pieces lie on the mesh, or half sunk in a layer of particles.
+    const mh = frame.meshHeight;
+    const rh = frame.height;
+    const xz = frame.latticeXZ;
+    const d = this.spacing;
+    let m = 0;
+    for (let i = 0; i < n; i++) {
+      if (!(rh[i]! > 0.0015)) continue;
+      const u = hash01(i, 7717);
+      let c = 0;
+      for (let j = 0; j < present.length; j++) {
+        c += Math.min(1, this.kindShares[j]![i]! * SURFACE_BIT_GAIN);
+        if (u < c) {
+          this.bitData[4 * m] = xz[2 * i]!;
+          this.bitData[4 * m + 1] = Math.max(mh[i]!, rh[i]! - 0.5 * d) + 0.25 * d;
+          this.bitData[4 * m + 2] = xz[2 * i + 1]!;
+          this.bitData[4 * m + 3] = d * 0.9;
+          this.bitKinds[m] = present[j]!;
+          m++;
+          break;
+        }
+      }
+    }
+    this.bits.update(this.bitData, m, 'position', this.spacing, this.bounds, this.bitKinds);
   }
   setPose(pose: Float64Array): void {
     this.group.position.set(pose[0]!, pose[1]!, pose[2]!);
@@ -47,6 +101,7 @@ class BodyRig {
   dispose(): void {
     this.field.dispose();
     this.grains.dispose();
+    this.bits.dispose();
   }
 }
 
@@ -114,6 +169,7 @@ export class SimView {
 
   update(): void {
     const tintKind = this.tintKind !== null && this.sim.ingredientField(this.tintKind) >= 0 ? this.tintKind : null;
+    const present = this.sim.module.ingredientPresets.filter((p) => p.kind > 0 && this.sim.ingredientField(p.kind) >= 0).map((p) => p.kind);
     if (tintKind !== null) this.tintColour.setHex(this.sim.module.ingredientPresets[tintKind]?.colour ?? 0xf2c230);
     for (const b of [Body.Pan, Body.Plate, Body.Counter]) {
       const rig = this.rigs[b]!;
@@ -126,6 +182,7 @@ export class SimView {
       const frame = this.sim.body(b);
       rig.setPose(frame.pose);
       rig.field.update(frame, tint);
+      rig.surfaceBits(this.sim, b, frame, present);
       rig.grains.update(frame.ep, frame.epCount, 'position', rig.spacing, rig.bounds, frame.epKinds);
     }
     const ff = this.sim.freeFall();
@@ -137,7 +194,7 @@ export class SimView {
   /** Grains drawn per kind (0 rice, 1 egg, …) by the last update: pan, plate, counter, falling, airborne. */
   drawnKinds(): number[] {
     const out = this.ff.drawnByKind.map(() => 0);
-    for (const g of [...this.rigs.map((r) => r.grains), this.ff, this.air]) g.drawnByKind.forEach((n, k) => (out[k] = (out[k] ?? 0) + n));
+    for (const g of [...this.rigs.flatMap((r) => [r.grains, r.bits]), this.ff, this.air]) g.drawnByKind.forEach((n, k) => (out[k] = (out[k] ?? 0) + n));
     return out;
   }
 
@@ -145,6 +202,7 @@ export class SimView {
   setDetail(grainShare: number, grainShadows: boolean): void {
     for (const r of this.rigs) {
       r.grains.drawShare = grainShare;
+      r.bits.drawShare = grainShare;
       r.grains.setCastShadow(grainShadows);
     }
     // Airborne rice is all drawn: few, and what a toss is about.

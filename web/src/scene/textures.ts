@@ -48,16 +48,17 @@ export interface RiceTextures {
 }
 
 /**
- * Fried rice: a golden-brown base, densely packed elongated grains (cream to golden, some
- * darker where soy sauce/oil browned them), yellow egg bits, green spring onion, a few red/pink
- * bits (char siu, carrot). The bump map makes each grain a rounded ridge.
+ * Rice: a pale golden base, densely packed elongated grains (white to cream, some golden where
+ * the oil browned them). No painted mix-ins: egg, scallion and ham are the model's ingredients
+ * (issue 18), drawn where it puts them (grains by kind, surface pieces by share). The bump map
+ * makes each grain a rounded ridge.
  */
 export function makeRiceTextures(size = 1024, seed = 7): RiceTextures {
   const rnd = mulberry32(seed);
   const [c, g] = canvas(size);
   const [bc, bg] = canvas(size);
   const px = size / 0.1; // pixels per metre: the tile covers 10 cm
-  g.fillStyle = hsl(36, 55, 38);
+  g.fillStyle = hsl(38, 40, 52);
   g.fillRect(0, 0, size, size);
   bg.fillStyle = '#000';
   bg.fillRect(0, 0, size, size);
@@ -119,61 +120,10 @@ export function makeRiceTextures(size = 1024, seed = 7): RiceTextures {
     const wid = (0.0023 + rnd() * 0.0007) * px;
     const browned = rnd();
     const base: [number, number, number] =
-      browned < 0.55 ? [42 + rnd() * 6, 62 + rnd() * 15, 70 + rnd() * 10] : browned < 0.9 ? [36 + rnd() * 5, 65, 58 + rnd() * 8] : [30, 60, 44 + rnd() * 8];
+      browned < 0.6 ? [44 + rnd() * 6, 35 + rnd() * 15, 80 + rnd() * 7] : browned < 0.92 ? [40 + rnd() * 5, 50, 70 + rnd() * 8] : [34, 55, 56 + rnd() * 8];
     grain(rnd() * size, rnd() * size, len, wid, rnd() * Math.PI, base);
-    // Mix-ins are scattered among the grain layers so grains partly cover them.
-    if (i % 40 === 0) egg(rnd() * size, rnd() * size, (0.004 + rnd() * 0.005) * px);
-    if (i % 70 === 0) onion(rnd() * size, rnd() * size, (0.0025 + rnd() * 0.002) * px);
-    if (i % 160 === 0) redBit(rnd() * size, rnd() * size, (0.003 + rnd() * 0.003) * px);
   }
 
-  function blob(x: number, y: number, r: number, fill: string, bump: string, irregular = 0.35) {
-    const n = 9;
-    const pts: [number, number][] = [];
-    for (let k = 0; k < n; k++) {
-      const a = (k / n) * Math.PI * 2;
-      const rr = r * (1 - irregular + rnd() * irregular * 2);
-      pts.push([Math.cos(a) * rr, Math.sin(a) * rr]);
-    }
-    wrapDraw(size, x, y, r * 1.4, (xx, yy) => {
-      for (const [ctx, style] of [
-        [g, fill],
-        [bg, bump],
-      ] as const) {
-        ctx.fillStyle = style;
-        ctx.beginPath();
-        pts.forEach(([px2, py2], k) => (k === 0 ? ctx.moveTo(xx + px2, yy + py2) : ctx.lineTo(xx + px2, yy + py2)));
-        ctx.closePath();
-        ctx.fill();
-      }
-    });
-  }
-  function egg(x: number, y: number, r: number) {
-    blob(x, y, r, hsl(48 + rnd() * 6, 95, 55 + rnd() * 12), '#ccc', 0.45);
-    blob(x + r * 0.15, y - r * 0.1, r * 0.5, hsl(52, 100, 75), '#eee', 0.3);
-  }
-  function onion(x: number, y: number, r: number) {
-    // A ring (sliced spring onion) or a flat piece.
-    wrapDraw(size, x, y, r * 1.3, (xx, yy) => {
-      g.strokeStyle = hsl(100 + rnd() * 20, 60, 32 + rnd() * 12);
-      g.lineWidth = r * 0.45;
-      g.beginPath();
-      g.ellipse(xx, yy, r, r * (0.6 + rnd() * 0.4), rnd() * Math.PI, 0, Math.PI * 2);
-      g.stroke();
-      g.fillStyle = hsl(85, 55, 70);
-      g.beginPath();
-      g.ellipse(xx, yy, r * 0.5, r * 0.35, 0, 0, Math.PI * 2);
-      g.fill();
-      bg.strokeStyle = '#bbb';
-      bg.lineWidth = r * 0.45;
-      bg.beginPath();
-      bg.arc(xx, yy, r, 0, Math.PI * 2);
-      bg.stroke();
-    });
-  }
-  function redBit(x: number, y: number, r: number) {
-    blob(x, y, r, rnd() < 0.5 ? hsl(355, 65, 45) : hsl(350, 60, 68), '#aaa', 0.25);
-  }
 
   const map = new THREE.CanvasTexture(c);
   map.colorSpace = THREE.SRGBColorSpace;
