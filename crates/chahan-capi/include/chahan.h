@@ -124,10 +124,6 @@ double chahan_sim_ingredient_volume(const ChahanSim *sim, uint32_t kind, uint32_
 const uint8_t *chahan_sim_ep_kinds(const ChahanSim *sim, uint32_t body);
 const uint8_t *chahan_sim_ff_kinds(const ChahanSim *sim);
 const uint8_t *chahan_sim_air_kinds(const ChahanSim *sim);
-/* What a recording's scene lays (k = 0, before the first step) or pours (before step k >= 1 of
- * a replay at hz) into the simulation: call it before every step of a loop that steps through
- * a recording itself, so the scene is applied as chahan replay applies it. */
-int32_t chahan_sim_recording_ingredients_due(ChahanSim *sim, const ChahanRecording *rec, uint64_t k, double hz);
 uint32_t chahan_sim_triangle_count(const ChahanSim *sim, uint32_t body);
 const uint32_t *chahan_sim_triangles(const ChahanSim *sim, uint32_t body);    /* 3 indices per triangle */
 double chahan_sim_spacing_m(const ChahanSim *sim, uint32_t body);             /* H_m, m */
@@ -199,6 +195,10 @@ typedef struct ChahanRecording ChahanRecording;
 #define CHAHAN_RECORDING_STRIDE 8u       /* doubles per sample: t, px py pz, qx qy qz qw */
 #define CHAHAN_RECORDING_STRIDE_TOOL 15u /* the above, then the tool's tpx tpy tpz tqx tqy tqz tqw */
 ChahanRecording *chahan_recording_parse(const uint8_t *text, uint32_t len);
+/* What a recording's scene lays (k = 0, before the first step) or pours (before step k >= 1 of
+ * a replay at hz) into the simulation: call it before every step of a loop that steps through
+ * a recording itself, so the scene is applied as chahan replay applies it. */
+int32_t chahan_sim_recording_ingredients_due(ChahanSim *sim, const ChahanRecording *rec, uint64_t k, double hz);
 void chahan_recording_free(ChahanRecording *rec);
 int32_t chahan_recording_status(const ChahanRecording *rec);
 const char *chahan_recording_error(const ChahanRecording *rec);

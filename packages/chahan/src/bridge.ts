@@ -614,7 +614,9 @@ export class ModelRecording {
     sim.teleport(this.poseAt(0));
     if (this.toolKind !== 0) sim.setTool(this.toolKind, this.toolPoseAt(0)!);
     for (const g of this.ingredients) if (g.timeS === undefined) sim.layIngredient(kindOrFail(g), g.volumeM3, g.at[0], g.at[1], g.radiusM);
-    return this.ingredients.filter((g) => g.timeS !== undefined);
+    // In the order of their times, as replay.rs pours them (a stable sort keeps the scene's
+    // order among equal times).
+    return this.ingredients.filter((g) => g.timeS !== undefined).sort((a, b) => a.timeS! - b.timeS!);
   }
 
   /**

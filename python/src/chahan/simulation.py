@@ -558,7 +558,8 @@ class Simulation:
         # The scene's ingredients as the model's replay applies them (replay::ingredients_due,
         # crates/chahan/src/io/replay.rs): laid before the first step (k = 0); a pour timed at T
         # with the first step that starts at or after T.
-        for g in recording.scene.get("ingredients", []):
+        # In the order of their times (sorted is stable: the scene's order among equal times).
+        for g in sorted(recording.scene.get("ingredients", []), key=lambda g: g.get("time_s", -math.inf)):
             t = g.get("time_s")
             if k == 0:
                 if t is None:

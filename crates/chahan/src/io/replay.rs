@@ -2,6 +2,7 @@
 //! so that a seed and a recording give the same bits on every target.
 
 use crate::base::report::StepError;
+use crate::io::recorded_scene::IngredientSpec;
 use crate::io::recording::Recording;
 use crate::simulation::Simulation;
 
@@ -62,24 +63,33 @@ pub fn ingredients_due(
     let Some(scene) = &recording.scene else {
         return Ok(());
     };
+    if k == 0 {
+        for g in scene.ingredients.iter().filter(|g| g.time_s.is_none()) {
+            sim.lay_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?;
+        }
+        return Ok(());
+    }
     let dt = 1.0 / hz;
     const SLACK_S: f64 = 1e-12;
-    for g in &scene.ingredients {
-        match (k, g.time_s) {
-            (0, None) => sim.lay_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?,
-            (0, Some(_)) | (_, None) => {}
-            (k, Some(t)) => {
-                let start = (k - 1) as f64 * dt + SLACK_S;
-                let before = if k >= 2 {
-                    (k - 2) as f64 * dt + SLACK_S
-                } else {
-                    f64::NEG_INFINITY
-                };
-                if t > before && t <= start {
-                    sim.add_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?;
-                }
-            }
-        }
+    let start = (k - 1) as f64 * dt + SLACK_S;
+    let before = if k >= 2 {
+        (k - 2) as f64 * dt + SLACK_S
+    } else {
+        f64::NEG_INFINITY
+    };
+    // In the order of their times (the scene's order among equal times).
+    let mut due: Vec<&IngredientSpec> = scene
+        .ingredients
+        .iter()
+        .filter(|g| g.time_s.is_some_and(|t| t > before && t <= start))
+        .collect();
+    due.sort_by(|a, b| {
+        a.time_s
+            .partial_cmp(&b.time_s)
+            .unwrap_or(core::cmp::Ordering::Equal)
+    });
+    for g in due {
+        sim.add_ingredient(&g.name, g.volume_m3, g.at_m, g.radius_m)?;
     }
     Ok(())
 }
