@@ -54,10 +54,12 @@
 //! [`Simulation::add_field`] registers a conserved per-point field (an ingredient's share, a
 //! specific energy) on the serving. It lives in the one per-point store beside the heights,
 //! [`Fields`] on every [`Heap`], and every stage moves it with the volume it moves through that
-//! store's few operations (move a share from point to point, take from the top, put on top,
-//! spill into the carry, redistribute after the volume correction); rice off a heightfield (a
-//! [`Particle`], an airborne [`Column`]) carries its [`Content`]. A field added later is
-//! therefore carried everywhere without editing a stage (`tests/fields.rs`).
+//! store's few operations (take from the top, put on top, a Jacobi pass of the flow, a column
+//! with its two layers, spill into the carry, the slide's carry along the group's shift); rice
+//! off a heightfield (a [`Particle`], an airborne [`Column`]) carries its [`Content`]. A field
+//! added later is therefore carried everywhere without editing a stage (`tests/fields.rs`).
+//! Ingredients ([`Simulation::lay_ingredient`], [`Simulation::add_ingredient`]) are such
+//! fields: shares of the rice's volume, measured by [`lacey_index`].
 
 // Per-point stages index several structure-of-arrays buffers with one index.
 #![allow(clippy::needless_range_loop)]
