@@ -1353,16 +1353,21 @@ fn with_spatula_held(r: &chahan::recording::Recording) -> chahan::recording::Rec
     r
 }
 
-/// Replays `rec` on `size` `repeats` times; the repeat with the lowest mean step wins.
-fn tool_row(
+/// Replays `rec` on `size` `repeats` times, each on a fresh simulation that `setup` prepares;
+/// the repeat with the lowest mean step wins. `flag` is the row's variant (a tool in hand,
+/// the three shares on).
+fn replay_row(
     case: &'static str,
     size: Size,
     rec: &chahan::recording::Recording,
+    flag: bool,
+    setup: impl Fn(&mut Simulation),
     repeats: usize,
 ) -> ToolRow {
     let mut best: Option<ToolRow> = None;
     for _ in 0..repeats {
         let mut sim = Simulation::new(size.default_serving_config()).expect("valid");
+        setup(&mut sim);
         let points = sim.pan().lattice.len();
         let (mut last, mut max_s) = (Instant::now(), 0.0f64);
         let start = last;
@@ -1376,7 +1381,7 @@ fn tool_row(
         if best.as_ref().is_none_or(|b| mean_s < b.mean_s) {
             best = Some(ToolRow {
                 case,
-                tool: rec.tool.is_some(),
+                tool: flag,
                 label: size.label(),
                 points,
                 steps,
@@ -1386,6 +1391,16 @@ fn tool_row(
         }
     }
     best.expect("at least one repeat")
+}
+
+/// A tool row: `rec` replayed as it is (its tool, if any, in hand).
+fn tool_row(
+    case: &'static str,
+    size: Size,
+    rec: &chahan::recording::Recording,
+    repeats: usize,
+) -> ToolRow {
+    replay_row(case, size, rec, rec.tool.is_some(), |_| {}, repeats)
 }
 
 /// The tool rows: `spatula-push` (level pan, the spatula pushing) and `slide-wall-to-wall` with
@@ -1475,46 +1490,6 @@ fn add_three_shares(sim: &mut Simulation) {
     }
 }
 
-/// One row of the ingredient table: a recording replayed on a lattice, with or without the
-/// three shares; the repeat with the lowest mean step wins.
-fn ingredient_row(
-    case: &'static str,
-    size: Size,
-    rec: &chahan::recording::Recording,
-    with: bool,
-    repeats: usize,
-) -> ToolRow {
-    let mut best: Option<ToolRow> = None;
-    for _ in 0..repeats {
-        let mut sim = Simulation::new(size.default_serving_config()).expect("valid");
-        if with {
-            add_three_shares(&mut sim);
-        }
-        let points = sim.pan().lattice.len();
-        let (mut last, mut max_s) = (Instant::now(), 0.0f64);
-        let start = last;
-        let steps = replay::replay(&mut sim, rec, workload::HZ, |_, _| {
-            let now = Instant::now();
-            max_s = max_s.max((now - last).as_secs_f64());
-            last = now;
-        })
-        .expect("replay");
-        let mean_s = (last - start).as_secs_f64() / steps.max(1) as f64;
-        if best.as_ref().is_none_or(|b| mean_s < b.mean_s) {
-            best = Some(ToolRow {
-                case,
-                tool: with,
-                label: size.label(),
-                points,
-                steps,
-                mean_s,
-                max_s,
-            });
-        }
-    }
-    best.expect("at least one repeat")
-}
-
 /// The ingredient rows: a spilling recording and a tossing one, without and with the three
 /// shares, on ring 10 and ring 26 (ring 10 only with `--quick`).
 fn ingredient_rows(quick: bool) -> Vec<ToolRow> {
@@ -1525,8 +1500,15 @@ fn ingredient_rows(quick: bool) -> Vec<ToolRow> {
     let mut rows = Vec::new();
     for &r in rings {
         for (case, rec) in [("tilt-to-spill", &spill), ("chef-toss", &toss)] {
-            rows.push(ingredient_row(case, Size::Ring(r), rec, false, repeats));
-            rows.push(ingredient_row(case, Size::Ring(r), rec, true, repeats));
+            rows.push(replay_row(case, Size::Ring(r), rec, false, |_| {}, repeats));
+            rows.push(replay_row(
+                case,
+                Size::Ring(r),
+                rec,
+                true,
+                add_three_shares,
+                repeats,
+            ));
         }
     }
     rows
