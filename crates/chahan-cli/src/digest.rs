@@ -23,6 +23,13 @@ pub struct DigestArgs {
     /// options over each recording's scene (`--model` is ignored: every model runs)
     #[command(flatten)]
     model: ModelArgs,
+    /// also cook: where the scene does not cook already, lay three shares on the rice (as
+    /// `chahan bench`'s ingredient rows do) and turn heat on (3 kW, the pan at 200 °C, the rice
+    /// at 5 °C), so that the digest covers the fields' transport and the heat stage on every
+    /// recording (every field on every body and in the air, and the heat state, are folded
+    /// whenever there are fields)
+    #[arg(long)]
+    cook: bool,
 }
 
 /// FNV-1a over a stream of 64-bit words.
@@ -92,6 +99,59 @@ fn fold_step(d: &mut Fnv, s: &Simulation) {
     ]);
     d.word(st.collapse_sweeps as u64);
     d.word(s.is_asleep() as u64);
+    fold_fields(d, s);
+}
+
+/// The fields on every body and in the air, and the heat state, where there are any.
+fn fold_fields(d: &mut Fnv, s: &Simulation) {
+    if s.field_count() == 0 {
+        return;
+    }
+    let tool = s.tool().map(|t| &t.heap);
+    for heap in [Some(s.pan()), Some(s.plate()), Some(s.counter()), tool]
+        .into_iter()
+        .flatten()
+    {
+        let f = &heap.fields;
+        for k in 0..s.field_count() {
+            d.f64s(&f.content_m[k]);
+            d.f64s(&f.floor_m[k]);
+            d.f64s(&f.carry_m3[k]);
+        }
+    }
+    for p in &s.free_fall().particles {
+        d.f64s(&p.content);
+    }
+    for (v, c) in s.parcels_in_air() {
+        d.f64s(&[v]);
+        d.f64s(&c);
+    }
+    if let Some(h) = s.heat() {
+        d.f64s(&[h.pan_c, h.burner_w, h.evaporation_kg_s]);
+        d.f32s(&h.surface_c);
+        d.f32s(&h.surface_browning);
+    }
+}
+
+/// Three shares laid as fields (egg 0.2 on the near half, scallion 0.05, ham 0.1 on the far
+/// half) and heat on: the cooking load of `chahan bench`.
+fn cook(sim: &mut Simulation) -> Result<(), CliError> {
+    let x = sim.pan().lattice.x.clone();
+    let egg: Vec<f64> = x.iter().map(|&x| if x < 0.0 { 0.2 } else { 0.0 }).collect();
+    let scallion = vec![0.05; x.len()];
+    let ham: Vec<f64> = x.iter().map(|&x| if x > 0.0 { 0.1 } else { 0.0 }).collect();
+    for share in [egg, scallion, ham] {
+        sim.add_field(&share)
+            .map_err(|e| CliError::Failed(e.to_string()))?;
+    }
+    sim.enable_heat(chahan::HeatSettings {
+        burner_w: 3000.0,
+        pan_temperature_c: 200.0,
+        food_temperature_c: 5.0,
+        ..Default::default()
+    })
+    .map_err(|e| CliError::Failed(e.to_string()))
+    .map(|_| ())
 }
 
 pub fn command(a: DigestArgs) -> Result<(), CliError> {
@@ -119,6 +179,14 @@ pub fn command(a: DigestArgs) -> Result<(), CliError> {
                 .and_then(|s| s.hz)
                 .unwrap_or(crate::DEFAULT_HZ);
             let mut sim = Simulation::new(config).map_err(|e| CliError::Usage(e.to_string()))?;
+            // A scene that cooks already is digested as it is (its fields and heat).
+            let scene_cooks = recording
+                .scene
+                .as_ref()
+                .is_some_and(|s| s.heat.is_some() || !s.ingredients.is_empty());
+            if a.cook && !scene_cooks {
+                cook(&mut sim)?;
+            }
             let mut d = Fnv(0xcbf2_9ce4_8422_2325);
             fold_step(&mut d, &sim);
             let steps = replay::replay(&mut sim, &recording, hz, |s, _| fold_step(&mut d, s))

@@ -42,11 +42,17 @@ pub struct CarryScratch {
     moves: Vec<Move>,
     /// Each point's outflow (all its moves), m.
     out_m: Vec<f64>,
-    /// The state at the start of a part (Jacobi): heights, floor depths, and each field's
-    /// value in each layer (`(2 f + layer) · N + point`; NaN where the layer is empty).
+    /// How many moves each point gives (saturating): a donor of one is limited.
+    donations: Vec<u8>,
+    /// The state at the start of a part (Jacobi): heights and floor depths, m.
     start_m: Vec<f64>,
     start_floor: Vec<f64>,
+    /// Each field's value in each layer at the start of a part, point by point (`p · 2F + 2f +
+    /// layer`; NaN where the layer is empty), and the fields' floor-layer and whole-column
+    /// contents during the carry (`p · 2F + 2f + {0: floor, 1: column}`), unit × m. A move
+    /// reads and writes all the fields of three points: point-major keeps them together.
     values: Vec<f64>,
+    content: Vec<f64>,
 }
 
 /// One move of the slide's flux: `height_m` of rice from point `from` to its neighbour in the
@@ -162,131 +168,182 @@ pub fn carry_fields(
     if fields.count() == 0 {
         return;
     }
+    scratch.carried_m.clear();
+    scratch.carried_m.extend_from_slice(before_m);
+    scratch.floor_depth_m.clear();
+    scratch
+        .floor_depth_m
+        .extend(before_m.iter().map(|&h| floor_depth_m(h)));
+    let shift = libm::hypot(d_m[0], d_m[1]);
+    if shift > 0.0 {
+        let dir = [d_m[0] / shift, d_m[1] / shift];
+        plan_moves(
+            lattice,
+            before_m,
+            after_m,
+            dir,
+            &mut scratch.order,
+            &mut scratch.moves,
+        );
+        gather_content(fields, &mut scratch.content);
+        let parts = parts_needed(scratch, before_m, lattice.len());
+        for _ in 0..parts {
+            carry_part(scratch, fields.count(), parts);
+        }
+        scatter_content(&scratch.content, fields);
+    }
+    relayer(fields, &scratch.carried_m, &scratch.floor_depth_m);
+    fields.redistribute(&scratch.carried_m, after_m);
+}
+
+/// The fields' contents point-major (`p · 2F + 2f + {0: floor, 1: column}`).
+fn gather_content(fields: &Fields, content: &mut Vec<f64>) {
+    let (n, count) = (fields.content_m[0].len(), fields.count());
+    content.clear();
+    content.resize(n * 2 * count, 0.0);
+    for f in 0..count {
+        let (c, fl) = (&fields.content_m[f], &fields.floor_m[f]);
+        for p in 0..n {
+            content[p * 2 * count + 2 * f] = fl[p];
+            content[p * 2 * count + 2 * f + 1] = c[p];
+        }
+    }
+}
+
+/// Back from point-major into the fields.
+fn scatter_content(content: &[f64], fields: &mut Fields) {
+    let count = fields.count();
+    for f in 0..count {
+        let (c, fl) = (&mut fields.content_m[f], &mut fields.floor_m[f]);
+        for p in 0..c.len() {
+            fl[p] = content[p * 2 * count + 2 * f];
+            c[p] = content[p * 2 * count + 2 * f + 1];
+        }
+    }
+}
+
+/// How many parts the moves need: as many as the largest outflow is columns (a column passes
+/// on at most itself per part), at most [`MAX_SUBSTEPS`]. Also counts each donor's moves.
+fn parts_needed(scratch: &mut CarryScratch, before_m: &[f64], n: usize) -> usize {
+    let CarryScratch {
+        moves,
+        out_m,
+        donations,
+        ..
+    } = scratch;
+    out_m.clear();
+    out_m.resize(n, 0.0);
+    donations.clear();
+    donations.resize(n, 0);
+    for mv in moves.iter() {
+        out_m[mv.from as usize] += mv.height_m;
+        let c = &mut donations[mv.from as usize];
+        *c = c.saturating_add(1);
+    }
+    let mut most = 1.0f64;
+    for (o, &b) in out_m.iter().zip(before_m) {
+        if *o > 0.0 && b > 0.0 {
+            most = most.max(o / b);
+        }
+    }
+    (libm::ceil(most) as usize).clamp(1, MAX_SUBSTEPS)
+}
+
+/// One Jacobi part of the moves: every move takes its share of its donor as the part found it;
+/// each layer's value per point (NaN where the layer is empty) is read once per part.
+fn carry_part(scratch: &mut CarryScratch, count: usize, parts: usize) {
     let CarryScratch {
         carried_m,
         floor_depth_m: floor_d,
         order,
         moves,
         out_m,
+        donations,
         start_m,
         start_floor,
         values,
+        content,
     } = scratch;
-    carried_m.clear();
-    carried_m.extend_from_slice(before_m);
-    floor_d.clear();
-    floor_d.extend(before_m.iter().map(|&h| floor_depth_m(h)));
-    let shift = libm::hypot(d_m[0], d_m[1]);
-    if shift > 0.0 {
-        let dir = [d_m[0] / shift, d_m[1] / shift];
-        plan_moves(lattice, before_m, after_m, dir, order, moves);
-        // Parts: as many as the largest outflow is columns (a column passes on at most
-        // itself per part), at most MAX_SUBSTEPS.
-        out_m.clear();
-        out_m.resize(lattice.len(), 0.0);
-        for mv in moves.iter() {
-            out_m[mv.from as usize] += mv.height_m;
-        }
-        // Donors with one move only are limited (a strip's interior); others move upwind.
-        let mut single_move = vec![0u8; lattice.len()];
-        for mv in moves.iter() {
-            let c = &mut single_move[mv.from as usize];
-            *c = c.saturating_add(1);
-        }
-        let mut most = 1.0f64;
-        for (o, &b) in out_m.iter().zip(before_m) {
-            if *o > 0.0 && b > 0.0 {
-                most = most.max(o / b);
+    let stride = 2 * count;
+    start_m.clone_from(carried_m);
+    start_floor.clone_from(floor_d);
+    values.clear();
+    values.resize(content.len(), f64::NAN);
+    // Only the group's points take part in a move.
+    for &(_, _, p) in order.iter() {
+        let p = p as usize;
+        let (d_floor, d_upper) = (start_floor[p], start_m[p] - start_floor[p]);
+        let (row, vals) = (
+            &content[p * stride..(p + 1) * stride],
+            &mut values[p * stride..(p + 1) * stride],
+        );
+        for f in 0..count {
+            let (fl, c) = (row[2 * f], row[2 * f + 1]);
+            if d_floor > 0.0 {
+                vals[2 * f] = fl / d_floor;
             }
-        }
-        let parts = (libm::ceil(most) as usize).clamp(1, MAX_SUBSTEPS);
-        let (n, count) = (lattice.len(), fields.count());
-        for _ in 0..parts {
-            // Jacobi: every move takes its share of its donor as the part found it; each
-            // layer's value per point (NaN where the layer is empty) is read once per part.
-            start_m.clone_from(carried_m);
-            start_floor.clone_from(floor_d);
-            values.clear();
-            for f in 0..count {
-                let (c, fl) = (&fields.content_m[f], &fields.floor_m[f]);
-                values.extend((0..n).map(|p| {
-                    let d = start_floor[p];
-                    if d > 0.0 {
-                        fl[p] / d
-                    } else {
-                        f64::NAN
-                    }
-                }));
-                values.extend((0..n).map(|p| {
-                    let d = start_m[p] - start_floor[p];
-                    if d > 0.0 {
-                        (c[p] - fl[p]) / d
-                    } else {
-                        f64::NAN
-                    }
-                }));
-            }
-            out_m.iter_mut().for_each(|o| *o = 0.0);
-            for mv in moves.iter() {
-                out_m[mv.from as usize] += mv.height_m / parts as f64;
-            }
-            for mv in moves.iter() {
-                let (from, to, m) = (mv.from as usize, mv.to as usize, mv.height_m);
-                let have = start_m[from];
-                if have <= 0.0 {
-                    continue;
-                }
-                let out = out_m[from];
-                let dh = (m / parts as f64) * if out > have { have / out } else { 1.0 };
-                // The donor's column moves as it stands: each layer in proportion, carrying
-                // its value as the limiter sets it.
-                let share = dh / have;
-                let courant = if out > have { 1.0 } else { out / have };
-                let single = mv.behind != NONE && single_move[from] == 1;
-                let depth = [start_floor[from], have - start_floor[from]];
-                let thick = [depth[0] * share, depth[1] * share];
-                floor_d[from] -= thick[0];
-                floor_d[to] += thick[0];
-                let value_at = |base: usize, p: u32| -> Option<f64> {
-                    if p == NONE {
-                        return None;
-                    }
-                    let v = values[base + p as usize];
-                    (!v.is_nan()).then_some(v)
-                };
-                for f in 0..count {
-                    let mut moved = [0.0; 2];
-                    for layer in 0..2 {
-                        let base = (2 * f + layer) * n;
-                        let own = values[base + from];
-                        if own.is_nan() {
-                            continue;
-                        }
-                        let value = if single {
-                            limited(
-                                own,
-                                value_at(base, mv.behind),
-                                value_at(base, mv.to),
-                                courant,
-                                (own * depth[layer], depth[layer], thick[layer]),
-                            )
-                        } else {
-                            own
-                        };
-                        moved[layer] = thick[layer] * value;
-                    }
-                    fields.floor_m[f][from] -= moved[0];
-                    fields.floor_m[f][to] += moved[0];
-                    fields.content_m[f][from] -= moved[0] + moved[1];
-                    fields.content_m[f][to] += moved[0] + moved[1];
-                }
-                carried_m[from] -= dh;
-                carried_m[to] += dh;
+            if d_upper > 0.0 {
+                vals[2 * f + 1] = (c - fl) / d_upper;
             }
         }
     }
-    relayer(fields, carried_m, floor_d);
-    fields.redistribute(carried_m, after_m);
+    out_m.iter_mut().for_each(|o| *o = 0.0);
+    for mv in moves.iter() {
+        out_m[mv.from as usize] += mv.height_m / parts as f64;
+    }
+    for mv in moves.iter() {
+        let (from, to, m) = (mv.from as usize, mv.to as usize, mv.height_m);
+        let have = start_m[from];
+        if have <= 0.0 {
+            continue;
+        }
+        let out = out_m[from];
+        let dh = (m / parts as f64) * if out > have { have / out } else { 1.0 };
+        // The donor's column moves as it stands: each layer in proportion, carrying its value
+        // as the limiter sets it.
+        let share = dh / have;
+        let courant = if out > have { 1.0 } else { out / have };
+        let single = mv.behind != NONE && donations[from] == 1;
+        let depth = [start_floor[from], have - start_floor[from]];
+        let thick = [depth[0] * share, depth[1] * share];
+        floor_d[from] -= thick[0];
+        floor_d[to] += thick[0];
+        let value_at = |p: u32, k: usize| -> Option<f64> {
+            if p == NONE {
+                return None;
+            }
+            let v = values[p as usize * stride + k];
+            (!v.is_nan()).then_some(v)
+        };
+        for f in 0..count {
+            let mut moved = [0.0; 2];
+            for layer in 0..2 {
+                let k = 2 * f + layer;
+                let own = values[from * stride + k];
+                if own.is_nan() {
+                    continue;
+                }
+                let value = if single {
+                    limited(
+                        own,
+                        value_at(mv.behind, k),
+                        value_at(mv.to, k),
+                        courant,
+                        (own * depth[layer], depth[layer], thick[layer]),
+                    )
+                } else {
+                    own
+                };
+                moved[layer] = thick[layer] * value;
+            }
+            content[from * stride + 2 * f] -= moved[0];
+            content[to * stride + 2 * f] += moved[0];
+            content[from * stride + 2 * f + 1] -= moved[0] + moved[1];
+            content[to * stride + 2 * f + 1] += moved[0] + moved[1];
+        }
+        carried_m[from] -= dh;
+        carried_m[to] += dh;
+    }
 }
 
 /// The value a move carries out of a layer whose own value is `own`, with `behind` the value
