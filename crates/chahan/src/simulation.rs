@@ -381,9 +381,6 @@ impl Simulation {
         self.pan
             .previous_height_m
             .copy_from_slice(&self.pan.height_m);
-        if self.pan.fields.count() > 0 {
-            self.fields_before_step.clone_from(&self.pan.fields);
-        }
         self.stats = StepStats::default();
         if let Some(t) = toss {
             self.stats.took_off_m3 = t.took_off_m3;
@@ -452,6 +449,9 @@ impl Simulation {
                     self.pan_volume_m3,
                 );
                 if self.pan.fields.count() > 0 {
+                    // Kept for `undo_push` (only a push can be undone; nothing before it this
+                    // step has moved the fields).
+                    self.fields_before_step.clone_from(&self.pan.fields);
                     let moved = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
                     let d = [
                         moved.centroid_m[0] - group.centroid_m[0],

@@ -47,7 +47,7 @@ pub const FLOOR_LAYER_M: f64 = 0.003;
 /// What moves carries its source layer's value, so totals are conserved to rounding and every
 /// value stays within the range of the values it was mixed from. With no field registered
 /// every method returns at once.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct Fields {
     /// `content_m[f][i]`: field `f` in the whole column at point `i`, unit × m.
     pub content_m: Vec<Vec<f64>>,
@@ -78,12 +78,40 @@ pub fn pick_kind(kinds: &[(usize, u8)], share: impl Fn(usize) -> f64, u: f64) ->
     0
 }
 
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Cloning copies the fields, not the scratch: a clone starts with its own empty scratch
+/// and `clone_from` keeps the target's (a snapshot of the fields every step would otherwise
+/// copy a `Content` per point twice over for nothing).
+impl Clone for Fields {
+    fn clone(&self) -> Fields {
+        Fields {
+            content_m: self.content_m.clone(),
+            floor_m: self.floor_m.clone(),
+            carry_m3: self.carry_m3.clone(),
+            kinds: self.kinds.clone(),
+            pass: PassScratch::default(),
+        }
+    }
+    fn clone_from(&mut self, source: &Fields) {
+        self.content_m.clone_from(&source.content_m);
+        self.floor_m.clone_from(&source.floor_m);
+        self.carry_m3.clone_from(&source.carry_m3);
+        self.kinds.clone_from(&source.kinds);
+    }
+}
+
+#[derive(Debug, Default)]
 struct PassScratch {
     leaving: Vec<Content>,
     arriving: Vec<Content>,
     out_m: Vec<f64>,
     in_m: Vec<f64>,
+}
+
+/// Scratch is not state: two stores are equal when their fields are.
+impl PartialEq for PassScratch {
+    fn eq(&self, _: &PassScratch) -> bool {
+        true
+    }
 }
 
 /// The floor layer's depth in a column of height `h_m`, m.
