@@ -155,8 +155,9 @@ fn face_losses(
     (energy * convection / total, m)
 }
 
-/// The room's water vapour, kg/m³ (its humidity of the saturated).
-fn room_vapour_kg_m3(p: &HeatParams, room_c: f64) -> f64 {
+/// The room's water vapour, kg/m³ (its humidity of the saturated): once per step, not per
+/// column or parcel (it costs an `exp`).
+pub fn room_vapour_kg_m3(p: &HeatParams, room_c: f64) -> f64 {
     p.room_humidity * HeatParams::saturated_vapour_kg_m3(room_c)
 }
 
@@ -193,6 +194,17 @@ pub fn heat_columns(
     // Per step, not per point: √(λρc/π), and the room's vapour.
     let root_effusivity = libm::sqrt(lambda * p.wet_capacity_j_m3_k() / core::f64::consts::PI);
     let room_vapour = room_vapour_kg_m3(p, room_c);
+    // The heat's fields out of the store for the loop (floor layer, column), so that each is
+    // one slice, not a lookup per use; back at the end.
+    let keys = [f.energy, f.water, f.browning, f.egg_set, f.contact_age];
+    let mut own = keys.map(|k| {
+        (
+            core::mem::take(&mut fields.floor_m[k]),
+            core::mem::take(&mut fields.content_m[k]),
+        )
+    });
+    let egg = egg.map(|g| (&fields.floor_m[g][..], &fields.content_m[g][..]));
+    let [energy, water, browning_f, egg_set, contact_age] = &mut own;
     for i in 0..height_m.len() {
         let h = height_m[i];
         if h < MIN_HEATED_DEPTH_M {
@@ -203,14 +215,9 @@ pub fn heat_columns(
         flows.covered_m2 += cell_area_m2;
         let df = floor_depth_m(h);
         let mut du = h - df;
-        let get = |fields: &Fields, k: usize| {
-            (
-                fields.floor_m[k][i],
-                fields.content_m[k][i] - fields.floor_m[k][i],
-            )
-        };
-        let (e_f, e_u) = get(fields, f.energy);
-        let (w_f, w_u) = get(fields, f.water);
+        let get = |(fl, c): &(Vec<f64>, Vec<f64>)| (fl[i], c[i] - fl[i]);
+        let (e_f, e_u) = get(energy);
+        let (w_f, w_u) = get(water);
         let mut floor = Layer {
             depth_m: df,
             energy_j_m2: e_f,
@@ -229,7 +236,7 @@ pub fn heat_columns(
             upper = Layer::default();
             du = 0.0;
         }
-        let age_s = fields.floor_m[f.contact_age][i] / df;
+        let age_s = contact_age.0[i] / df;
 
         // 1. Pan → floor layer: mean penetration coefficient over this step of the contact.
         let pen = 2.0 * root_effusivity * (libm::sqrt(age_s + dt_s) - libm::sqrt(age_s)) / dt_s;
@@ -297,37 +304,29 @@ pub fn heat_columns(
         } else {
             0.0
         };
-        let b = f.browning;
-        let b_floor = fields.floor_m[b][i] + db_f;
-        let b_upper = fields.content_m[b][i] - fields.floor_m[b][i] + db_u;
-        if let Some(g) = egg {
-            let s = f.egg_set;
-            let (egg_f, egg_u) = (
-                fields.floor_m[g][i],
-                fields.content_m[g][i] - fields.floor_m[g][i],
-            );
-            let (mut s_f, mut s_u) = (
-                fields.floor_m[s][i],
-                fields.content_m[s][i] - fields.floor_m[s][i],
-            );
+        let b_floor = browning_f.0[i] + db_f;
+        let b_upper = browning_f.1[i] - browning_f.0[i] + db_u;
+        if let Some((egg_floor, egg_column)) = egg {
+            let (egg_f, egg_u) = (egg_floor[i], egg_column[i] - egg_floor[i]);
+            let (mut s_f, mut s_u) = (egg_set.0[i], egg_set.1[i] - egg_set.0[i]);
             if t_f >= p.egg_sets_c {
                 s_f = egg_f;
             }
             if du > 0.0 && t_u >= p.egg_sets_c {
                 s_u = egg_u;
             }
-            fields.floor_m[s][i] = s_f;
-            fields.content_m[s][i] = s_f + s_u;
+            egg_set.0[i] = s_f;
+            egg_set.1[i] = s_f + s_u;
         }
-        let age_floor = fields.floor_m[f.contact_age][i] + dt_s * floor.depth_m;
-        for (k, fl, up) in [
-            (f.energy, floor.energy_j_m2, upper.energy_j_m2),
-            (f.water, floor.water_kg_m2, upper.water_kg_m2),
-            (b, b_floor, b_upper),
-            (f.contact_age, age_floor, 0.0),
+        let age_floor = contact_age.0[i] + dt_s * floor.depth_m;
+        for (field, fl, up) in [
+            (&mut *energy, floor.energy_j_m2, upper.energy_j_m2),
+            (&mut *water, floor.water_kg_m2, upper.water_kg_m2),
+            (&mut *browning_f, b_floor, b_upper),
+            (&mut *contact_age, age_floor, 0.0),
         ] {
-            fields.floor_m[k][i] = fl;
-            fields.content_m[k][i] = fl + up;
+            field.0[i] = fl;
+            field.1[i] = fl + up;
         }
         let (t_s, b_s) = if du > 0.0 {
             (t_u, b_upper / du)
@@ -337,18 +336,23 @@ pub fn heat_columns(
         surface_c[i] = t_s as f32;
         surface_browning[i] = b_s as f32;
     }
+    for (k, (fl, c)) in keys.into_iter().zip(own) {
+        fields.floor_m[k] = fl;
+        fields.content_m[k] = c;
+    }
     flows
 }
 
 /// The step's heat flows through one parcel in flight (an airborne column of `volume_m3`,
 /// `content` its fields × m³): convection and evaporation from both faces of the sheet it
-/// flies in (`HeatParams::flight_sheet_m` thick), boiling, browning. Returns the flows (J, kg).
+/// flies in (`HeatParams::flight_sheet_m` thick), boiling, browning; the room at `room_c`
+/// holding `room_vapour` ([`room_vapour_kg_m3`]). Returns the flows (J, kg).
 pub fn heat_parcel(
     p: &HeatParams,
     f: &HeatFields,
     volume_m3: f64,
     content: &mut [f64],
-    room_c: f64,
+    (room_c, room_vapour): (f64, f64),
     dt_s: f64,
 ) -> Flows {
     let mut flows = Flows::default();
@@ -373,7 +377,7 @@ pub fn heat_parcel(
         &layer,
         t,
         room_c,
-        room_vapour_kg_m3(p, room_c),
+        room_vapour,
         2.0 * g,
         2.0 * p.flight_convection_w_m2_k,
         dt_s,

@@ -127,16 +127,14 @@ impl Simulation {
         );
         let mut air = Flows::default();
         let f = heat.fields;
+        let room = (
+            heat.room_c,
+            exchange::room_vapour_kg_m3(&heat.params, heat.room_c),
+        );
         for c in self.airborne.columns.iter_mut() {
             let before = c.content;
-            let fl = exchange::heat_parcel(
-                &heat.params,
-                &f,
-                c.volume_m3,
-                &mut c.content,
-                heat.room_c,
-                dt_s,
-            );
+            let fl =
+                exchange::heat_parcel(&heat.params, &f, c.volume_m3, &mut c.content, room, dt_s);
             // The floor layer's part follows the column's in proportion (one layer in flight).
             let floor_share = floor_depth_m(c.height_m) / c.height_m.max(f64::MIN_POSITIVE);
             for k in [f.energy, f.water, f.browning] {

@@ -19,7 +19,7 @@
 //! flux must pass through) gives what it holds, and the heights left over (those, and rounding)
 //! are settled by [`Fields::redistribute`].
 
-use crate::heightfield::heap::{floor_depth_m, Fields, FLOOR_LAYER_M};
+use crate::heightfield::heap::{floor_depth_m, Fields, FLOOR_LAYER_M, MAX_FIELDS};
 use crate::heightfield::lattice::Lattice;
 
 /// Most parts the slide's moves are applied in. Each part is a Jacobi pass (every move takes
@@ -38,6 +38,8 @@ pub struct CarryScratch {
     floor_depth_m: Vec<f64>,
     /// Points of the group ordered by strip, then along `d̂`: (strip, along, point).
     order: Vec<(i64, f64, u32)>,
+    /// The same, before sorting.
+    unsorted: Vec<(i64, f64, u32)>,
     /// The moves, in upwind order.
     moves: Vec<Move>,
     /// Each point's outflow (all its moves), m.
@@ -68,6 +70,36 @@ struct Move {
 
 const NONE: u32 = u32::MAX;
 
+/// Sorts `order` by strip, then along `d̂`, then by point: the strips are few and their
+/// indices dense, so the points are first dealt into their strips (a counting sort) and each
+/// strip is sorted on its own. The point breaks every tie, so no two keys are equal and this
+/// is the one order a full sort gives.
+fn sort_by_strip(order: &mut Vec<(i64, f64, u32)>, unsorted: &mut Vec<(i64, f64, u32)>) {
+    let Some(lowest) = order.iter().map(|o| o.0).min() else {
+        return;
+    };
+    let highest = order.iter().map(|o| o.0).max().unwrap_or(lowest);
+    let mut starts = vec![0usize; (highest - lowest) as usize + 2];
+    for o in order.iter() {
+        starts[(o.0 - lowest) as usize + 1] += 1;
+    }
+    for k in 1..starts.len() {
+        starts[k] += starts[k - 1];
+    }
+    core::mem::swap(order, unsorted);
+    order.clear();
+    order.resize(unsorted.len(), (0, 0.0, 0));
+    let mut next = starts.clone();
+    for &o in unsorted.iter() {
+        let slot = &mut next[(o.0 - lowest) as usize];
+        order[*slot] = o;
+        *slot += 1;
+    }
+    for w in starts.windows(2) {
+        order[w[0]..w[1]].sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)));
+    }
+}
+
 /// The moves that take the heights `before_m` to `after_m` along `d̂`, in upwind order.
 fn plan_moves(
     lattice: &Lattice,
@@ -75,6 +107,7 @@ fn plan_moves(
     after_m: &[f64],
     dir: [f64; 2],
     order: &mut Vec<(i64, f64, u32)>,
+    unsorted: &mut Vec<(i64, f64, u32)>,
     moves: &mut Vec<Move>,
 ) {
     order.clear();
@@ -88,7 +121,7 @@ fn plan_moves(
             order.push((libm::floor(t + 0.5) as i64, s, i as u32));
         }
     }
-    order.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+    sort_by_strip(order, unsorted);
     // Along each strip, back to front; each strip's front point and what it is left with.
     let mut fronts: Vec<(u32, f64)> = Vec::new();
     let mut k = 0;
@@ -183,6 +216,7 @@ pub fn carry_fields(
             after_m,
             dir,
             &mut scratch.order,
+            &mut scratch.unsorted,
             &mut scratch.moves,
         );
         gather_content(fields, &mut scratch.content);
@@ -199,7 +233,7 @@ pub fn carry_fields(
 /// The fields' contents point-major (`p · 2F + 2f + {0: floor, 1: column}`).
 fn gather_content(fields: &Fields, content: &mut Vec<f64>) {
     let (n, count) = (fields.content_m[0].len(), fields.count());
-    content.clear();
+    // Every entry is written below: no fill.
     content.resize(n * 2 * count, 0.0);
     for f in 0..count {
         let (c, fl) = (&fields.content_m[f], &fields.floor_m[f]);
@@ -256,6 +290,7 @@ fn carry_part(scratch: &mut CarryScratch, count: usize, parts: usize) {
         carried_m,
         floor_depth_m: floor_d,
         order,
+        unsorted: _,
         moves,
         out_m,
         donations,
@@ -267,7 +302,8 @@ fn carry_part(scratch: &mut CarryScratch, count: usize, parts: usize) {
     let stride = 2 * count;
     start_m.clone_from(carried_m);
     start_floor.clone_from(floor_d);
-    values.clear();
+    // Only the group's points are read (every move's points are in it), and each of them is
+    // written below: no fill.
     values.resize(content.len(), f64::NAN);
     // Only the group's points take part in a move.
     for &(_, _, p) in order.iter() {
@@ -277,14 +313,20 @@ fn carry_part(scratch: &mut CarryScratch, count: usize, parts: usize) {
             &content[p * stride..(p + 1) * stride],
             &mut values[p * stride..(p + 1) * stride],
         );
+        // One division per layer, not per field.
+        let (per_floor, per_upper) = (1.0 / d_floor, 1.0 / d_upper);
         for f in 0..count {
             let (fl, c) = (row[2 * f], row[2 * f + 1]);
-            if d_floor > 0.0 {
-                vals[2 * f] = fl / d_floor;
-            }
-            if d_upper > 0.0 {
-                vals[2 * f + 1] = (c - fl) / d_upper;
-            }
+            vals[2 * f] = if d_floor > 0.0 {
+                fl * per_floor
+            } else {
+                f64::NAN
+            };
+            vals[2 * f + 1] = if d_upper > 0.0 {
+                (c - fl) * per_upper
+            } else {
+                f64::NAN
+            };
         }
     }
     out_m.iter_mut().for_each(|o| *o = 0.0);
@@ -308,38 +350,43 @@ fn carry_part(scratch: &mut CarryScratch, count: usize, parts: usize) {
         let thick = [depth[0] * share, depth[1] * share];
         floor_d[from] -= thick[0];
         floor_d[to] += thick[0];
-        let value_at = |p: u32, k: usize| -> Option<f64> {
-            if p == NONE {
-                return None;
+        // What each field's layers carry (unit × m), from the layers' values alone; then into
+        // the two columns. Rows of one point, so that each index is checked once.
+        let row = |p: usize| &values[p * stride..][..stride];
+        let (own_row, ahead_row) = (row(from), row(to));
+        let behind_row = single.then(|| row(mv.behind as usize));
+        let known = |v: f64| (!v.is_nan()).then_some(v);
+        let mut moved = [[0.0; 2]; MAX_FIELDS];
+        for (k, (own, ahead)) in own_row.iter().zip(ahead_row).enumerate() {
+            if own.is_nan() {
+                continue;
             }
-            let v = values[p as usize * stride + k];
-            (!v.is_nan()).then_some(v)
-        };
-        for f in 0..count {
-            let mut moved = [0.0; 2];
-            for layer in 0..2 {
-                let k = 2 * f + layer;
-                let own = values[from * stride + k];
-                if own.is_nan() {
-                    continue;
-                }
-                let value = if single {
-                    limited(
-                        own,
-                        value_at(mv.behind, k),
-                        value_at(mv.to, k),
-                        courant,
-                        (own * depth[layer], depth[layer], thick[layer]),
-                    )
-                } else {
-                    own
-                };
-                moved[layer] = thick[layer] * value;
-            }
-            content[from * stride + 2 * f] -= moved[0];
-            content[to * stride + 2 * f] += moved[0];
-            content[from * stride + 2 * f + 1] -= moved[0] + moved[1];
-            content[to * stride + 2 * f + 1] += moved[0] + moved[1];
+            let layer = k % 2;
+            let value = match behind_row {
+                Some(behind) => limited(
+                    *own,
+                    known(behind[k]),
+                    known(*ahead),
+                    courant,
+                    (depth[layer], thick[layer]),
+                ),
+                None => *own,
+            };
+            moved[k / 2][layer] = thick[layer] * value;
+        }
+        for (c, m) in content[from * stride..][..stride]
+            .chunks_exact_mut(2)
+            .zip(&moved)
+        {
+            c[0] -= m[0];
+            c[1] -= m[0] + m[1];
+        }
+        for (c, m) in content[to * stride..][..stride]
+            .chunks_exact_mut(2)
+            .zip(&moved)
+        {
+            c[0] += m[0];
+            c[1] += m[0] + m[1];
         }
         carried_m[from] -= dh;
         carried_m[to] += dh;
@@ -348,41 +395,36 @@ fn carry_part(scratch: &mut CarryScratch, count: usize, parts: usize) {
 
 /// The value a move carries out of a layer whose own value is `own`, with `behind` the value
 /// of the layer upwind of it and `ahead` the receiver's: the upwind value corrected towards
-/// `ahead` by van Leer's limiter, `φ(r) = (r + |r|)/(1 + |r|)`, `r = (own − behind)/(ahead −
-/// own)`, scaled by `(1 − courant)/2` (second order where the field is smooth, first order at
-/// an extreme, so the upwind scheme's smearing of an edge is mostly undone). Clamped so that it
-/// lies between `own` and `ahead` and leaves the donor's rest between `own` and `behind`: no
-/// move makes a new extreme. `donor` is the layer's (content, depth) and the depth moved.
+/// `ahead` by van Leer's limiter scaled by `(1 − courant)/2` — second order where the field is
+/// smooth, first order at an extreme, so the upwind scheme's smearing of an edge is mostly
+/// undone. With `a = own − behind` and `j = ahead − own`, van Leer's `φ(r) = (r + |r|)/(1 +
+/// |r|)` at `r = a/j` makes the correction `½ (1 − courant) φ j = (1 − courant) a j / (a + j)`
+/// where `a` and `j` have one sign (the harmonic mean of the two slopes: one division), and
+/// nothing where they do not. Bounded so that it lies between `own` and `ahead` and leaves the
+/// donor's rest (`depth` deep, `thick` of it leaving) between `own` and `behind`: the rest's
+/// value is `own − thick Δ / (depth − thick)`, so `|Δ| ≤ |a| (depth − thick) / thick`. No
+/// move makes a new extreme.
 fn limited(
     own: f64,
     behind: Option<f64>,
     ahead: Option<f64>,
     courant: f64,
-    donor: (f64, f64, f64),
+    (depth, thick): (f64, f64),
 ) -> f64 {
     let (Some(behind), Some(ahead)) = (behind, ahead) else {
         return own;
     };
-    let jump = ahead - own;
-    if jump == 0.0 {
+    let (a, j) = (own - behind, ahead - own);
+    let slopes = a * j;
+    if slopes <= 0.0 {
         return own;
     }
-    let r = (own - behind) / jump;
-    let phi = (r + r.abs()) / (1.0 + r.abs());
-    let mut value = own + 0.5 * (1.0 - courant) * phi * jump;
-    let (lo, hi) = (own.min(ahead), own.max(ahead));
-    value = value.clamp(lo, hi);
-    // What stays behind: (content − thick · value) / (depth − thick) within [own, behind].
-    let (content, depth, thick) = donor;
+    let mut dv = ((1.0 - courant) * slopes / (a + j)).abs().min(j.abs());
     let rest = depth - thick;
-    if rest > 0.0 && thick > 0.0 {
-        let (rlo, rhi) = (own.min(behind), own.max(behind));
-        let from_hi = (content - rhi * rest) / thick; // the value that leaves the rest at rhi
-        let from_lo = (content - rlo * rest) / thick;
-        let (vlo, vhi) = (from_hi.min(from_lo), from_hi.max(from_lo));
-        value = value.clamp(vlo.max(lo).min(hi), vhi.min(hi).max(lo));
+    if rest > 0.0 && thick > 0.0 && dv * thick > a.abs() * rest {
+        dv = a.abs() * rest / thick;
     }
-    value
+    own + dv.copysign(j)
 }
 
 /// After the carry, a point's floor layer holds what was carried there of the floor layers,
