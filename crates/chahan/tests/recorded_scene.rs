@@ -115,3 +115,41 @@ fn tilt_to_spill_in_its_own_scene_spills_down_to_the_capacity_at_60_degrees() {
         v.landed_m3()
     );
 }
+
+/// Reading is the model's only way into a recording, and writing (`to_jsonl`) must give every
+/// shipped file back byte for byte: numbers in the same shortest form, keys in the same order,
+/// the scene as written.
+#[test]
+fn every_shipped_recording_writes_back_byte_for_byte() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../recordings");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("the recordings folder")
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|path| path.extension().is_some_and(|e| e == "jsonl"))
+        .collect();
+    files.sort();
+    assert!(
+        files.len() >= 10,
+        "only {} recordings in {}",
+        files.len(),
+        dir.display()
+    );
+    for path in files {
+        let text = std::fs::read_to_string(&path).expect("a shipped recording is UTF-8");
+        let written = parse(&text)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+            .to_jsonl();
+        if written != text {
+            let line = written
+                .lines()
+                .zip(text.lines())
+                .position(|(a, b)| a != b)
+                .map_or(written.lines().count().min(text.lines().count()), |k| k);
+            panic!(
+                "{}: line {} is written differently",
+                path.display(),
+                line + 1
+            );
+        }
+    }
+}
