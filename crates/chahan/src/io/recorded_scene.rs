@@ -10,12 +10,14 @@
 //! Every field is optional (a missing one keeps the replayer's default); an unknown field,
 //! a wrong type or a value the model would refuse is an error naming the field.
 
-use serde_json::{Map, Value};
+use serde::Deserialize;
+use serde_json::Value;
 
 use crate::base::params::Model;
 use crate::heat::HeatSettings;
 use crate::heightfield::container::Container;
 use crate::heightfield::lattice::LatticeSpec;
+use crate::io::json_fields::{self, present, List, Number, Object, Text, WholeNumber};
 use crate::simulation::SimConfig;
 
 /// Limits of a scene's step rate, Hz: the CLI's `--hz` range.
@@ -74,50 +76,27 @@ impl SceneHeat {
         }
     }
 
-    fn from_json(v: &Value) -> Result<SceneHeat, SceneError> {
-        let map = v
-            .as_object()
-            .ok_or_else(|| err("heat", "must be a JSON object"))?;
-        const KEYS: [&str; 5] = [
-            "burner_w",
-            "pan_temperature_c",
-            "food_temperature_c",
-            "room_temperature_c",
-            "burner",
-        ];
-        if let Some(key) = map.keys().find(|key| !KEYS.contains(&key.as_str())) {
-            return Err(err(
-                &format!("heat.{key}"),
-                format!("is not a heat field (expected one of {})", KEYS.join(", ")),
-            ));
-        }
-        let num = |k: &str| number(map, k).map_err(|e| err(&format!("heat.{k}"), e.message));
+    fn from_fields(fields: HeatFields) -> Result<SceneHeat, SceneError> {
+        let number = |n: Option<Number>| n.map(|n| n.0);
         let mut heat = SceneHeat {
-            burner_w: num("burner_w")?.unwrap_or(0.0),
-            pan_temperature_c: num("pan_temperature_c")?,
-            food_temperature_c: num("food_temperature_c")?,
-            room_temperature_c: num("room_temperature_c")?,
+            burner_w: number(fields.burner_w).unwrap_or(0.0),
+            pan_temperature_c: number(fields.pan_temperature_c),
+            food_temperature_c: number(fields.food_temperature_c),
+            room_temperature_c: number(fields.room_temperature_c),
             burner_changes: Vec::new(),
         };
-        match map.get("burner") {
-            None => {}
-            Some(Value::Array(list)) => {
-                for (k, pair) in list.iter().enumerate() {
-                    let field = format!("heat.burner[{k}]");
-                    let pair = pair
-                        .as_array()
-                        .filter(|a| a.len() == 2)
-                        .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)))
-                        .filter(|(t, w)| t.is_finite() && w.is_finite())
-                        .ok_or_else(|| err(&field, "must be [time s, power W], two numbers"))?;
-                    if pair.0 < 0.0 {
-                        return Err(err(&field, format!("time {} s must be ≥ 0", pair.0)));
-                    }
-                    crate::heat::check_burner(pair.1).map_err(|e| err(&field, e))?;
-                    heat.burner_changes.push(pair);
-                }
+        for (k, BurnerChange(time_s, power_w)) in fields
+            .burner
+            .map_or(Vec::new(), |l| l.0)
+            .into_iter()
+            .enumerate()
+        {
+            let field = format!("heat.burner[{k}]");
+            if time_s < 0.0 {
+                return Err(err(&field, format!("time {time_s} s must be ≥ 0")));
             }
-            Some(_) => return Err(err("heat.burner", "must be a JSON array")),
+            crate::heat::check_burner(power_w).map_err(|e| err(&field, e))?;
+            heat.burner_changes.push((time_s, power_w));
         }
         heat.settings().validate().map_err(|e| err("heat", e))?;
         Ok(heat)
@@ -229,49 +208,17 @@ impl IngredientSpec {
         s
     }
 
-    fn from_json(k: usize, v: &Value) -> Result<IngredientSpec, SceneError> {
+    fn from_fields(k: usize, fields: IngredientFields) -> Result<IngredientSpec, SceneError> {
         let field = |f: &str| format!("ingredients[{k}].{f}");
-        let map = v
-            .as_object()
-            .ok_or_else(|| err(&format!("ingredients[{k}]"), "must be a JSON object"))?;
-        const KEYS: [&str; 5] = ["name", "volume_m3", "at", "radius_m", "time_s"];
-        if let Some(key) = map.keys().find(|key| !KEYS.contains(&key.as_str())) {
-            return Err(err(
-                &field(key),
-                format!(
-                    "is not an ingredient field (expected one of {})",
-                    KEYS.join(", ")
-                ),
-            ));
-        }
-        let need = |f: &str| -> Result<f64, SceneError> {
-            number(map, f)
-                .map_err(|e| err(&field(f), e.message))?
-                .ok_or_else(|| err(&field(f), "is missing"))
-        };
-        let name = text(map, "name")
-            .map_err(|e| err(&field("name"), e.message))?
-            .ok_or_else(|| err(&field("name"), "is missing"))?;
-        let at = match map.get("at") {
-            Some(Value::Array(a))
-                if a.len() == 2 && a.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)) =>
-            {
-                [a[0].as_f64().unwrap_or(0.0), a[1].as_f64().unwrap_or(0.0)]
-            }
-            Some(_) => {
-                return Err(err(
-                    &field("at"),
-                    "must be [x, z], two numbers (m, pan frame)",
-                ))
-            }
-            None => return Err(err(&field("at"), "is missing")),
-        };
+        let missing = |f: &str| err(&field(f), "is missing");
+        let name = fields.name.ok_or_else(|| missing("name"))?.0;
+        let at_m = fields.at.ok_or_else(|| missing("at"))?.0;
         let spec = IngredientSpec {
-            name: name.to_string(),
-            volume_m3: need("volume_m3")?,
-            at_m: at,
-            radius_m: need("radius_m")?,
-            time_s: number(map, "time_s").map_err(|e| err(&field("time_s"), e.message))?,
+            name,
+            volume_m3: fields.volume_m3.ok_or_else(|| missing("volume_m3"))?.0,
+            at_m,
+            radius_m: fields.radius_m.ok_or_else(|| missing("radius_m"))?.0,
+            time_s: fields.time_s.map(|t| t.0),
         };
         spec.check().map_err(|(f, m)| err(&field(f), m))?;
         Ok(spec)
@@ -292,51 +239,23 @@ fn err(field: &str, message: impl Into<String>) -> SceneError {
     }
 }
 
-fn number(map: &Map<String, Value>, key: &str) -> Result<Option<f64>, SceneError> {
-    match map.get(key) {
-        None => Ok(None),
-        Some(v) => v
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .map(Some)
-            .ok_or_else(|| err(key, "must be a number")),
-    }
-}
-
-fn text<'a>(map: &'a Map<String, Value>, key: &str) -> Result<Option<&'a str>, SceneError> {
-    match map.get(key) {
-        None => Ok(None),
-        Some(Value::String(s)) => Ok(Some(s)),
-        Some(_) => Err(err(key, "must be a string")),
-    }
-}
-
 impl RecordedScene {
     /// Reads the header's `"scene"` value.
     pub fn from_json(value: &Value) -> Result<RecordedScene, SceneError> {
-        let map = value.as_object().ok_or_else(|| SceneError {
-            field: "scene".into(),
-            message: "must be a JSON object".into(),
-        })?;
-        const KEYS: [&str; 9] = [
-            "volume_m3",
-            "container",
-            "lattice",
-            "model",
-            "parameters",
-            "seed",
-            "hz",
-            "ingredients",
-            "heat",
-        ];
-        if let Some(k) = map.keys().find(|k| !KEYS.contains(&k.as_str())) {
-            return Err(err(
-                k,
-                format!("is not a scene field (expected one of {})", KEYS.join(", ")),
-            ));
+        if !value.is_object() {
+            return Err(SceneError {
+                field: "scene".into(),
+                message: "must be a JSON object".into(),
+            });
         }
+        let fields: SceneFields = json_fields::read(value).map_err(|e| err(&e.path, e.message))?;
+        RecordedScene::from_fields(fields)
+    }
+
+    /// The scene from its fields as read, refusing the values the model would refuse.
+    fn from_fields(fields: SceneFields) -> Result<RecordedScene, SceneError> {
         let mut s = RecordedScene {
-            volume_m3: number(map, "volume_m3")?,
+            volume_m3: fields.volume_m3.map(|v| v.0),
             ..RecordedScene::default()
         };
         if let Some(v) = s.volume_m3 {
@@ -345,54 +264,33 @@ impl RecordedScene {
                 return Err(err("volume_m3", format!("{v} m³ must be ≥ 0")));
             }
         }
-        if let Some(c) = text(map, "container")? {
-            if Container::preset(c).is_none() {
+        if let Some(Text(c)) = fields.container {
+            if Container::preset(&c).is_none() {
                 return Err(err(
                     "container",
                     format!("{c:?}: expected round-pan, square-tray or baking-dish"),
                 ));
             }
-            s.container = Some(c.to_string());
+            s.container = Some(c);
         }
-        if let Some(l) = text(map, "lattice")? {
-            s.lattice = Some(LatticeSpec::parse(l).map_err(|e| err("lattice", e))?);
+        if let Some(Text(l)) = fields.lattice {
+            s.lattice = Some(LatticeSpec::parse(&l).map_err(|e| err("lattice", e))?);
         }
-        if let Some(m) = text(map, "model")? {
-            s.model = Some(Model::parse(m).ok_or_else(|| {
+        if let Some(Text(m)) = fields.model {
+            s.model = Some(Model::parse(&m).ok_or_else(|| {
                 err(
                     "model",
                     format!("{m:?}: expected thesis, thesis-strict or lattice-only"),
                 )
             })?);
         }
-        match map.get("parameters") {
-            None => {}
-            Some(Value::Object(p)) => {
-                const PARAMS: [&str; 3] = ["repose_angle_deg", "mu_static", "mu_kinetic"];
-                if let Some(k) = p.keys().find(|k| !PARAMS.contains(&k.as_str())) {
-                    return Err(err(
-                        &format!("parameters.{k}"),
-                        format!("is not a parameter (expected {})", PARAMS.join(", ")),
-                    ));
-                }
-                let param =
-                    |k: &str| number(p, k).map_err(|e| err(&format!("parameters.{k}"), e.message));
-                s.repose_angle_deg = param("repose_angle_deg")?;
-                s.mu_static = param("mu_static")?;
-                s.mu_kinetic = param("mu_kinetic")?;
-            }
-            Some(_) => return Err(err("parameters", "must be a JSON object")),
+        if let Some(Object(p)) = fields.parameters {
+            s.repose_angle_deg = p.repose_angle_deg.map(|v| v.0);
+            s.mu_static = p.mu_static.map(|v| v.0);
+            s.mu_kinetic = p.mu_kinetic.map(|v| v.0);
         }
-        match map.get("seed") {
-            None => {}
-            Some(v) => {
-                s.seed = Some(
-                    v.as_u64()
-                        .ok_or_else(|| err("seed", "must be a whole number ≥ 0"))?,
-                )
-            }
-        }
-        s.hz = number(map, "hz")?;
+        s.seed = fields.seed.map(|v| v.0);
+        s.hz = fields.hz.map(|v| v.0);
         if let Some(hz) = s.hz {
             if !(MIN_STEP_HZ..=MAX_STEP_HZ).contains(&hz) {
                 return Err(err(
@@ -401,17 +299,16 @@ impl RecordedScene {
                 ));
             }
         }
-        match map.get("ingredients") {
-            None => {}
-            Some(Value::Array(list)) => {
-                for (k, v) in list.iter().enumerate() {
-                    s.ingredients.push(IngredientSpec::from_json(k, v)?);
-                }
-            }
-            Some(_) => return Err(err("ingredients", "must be a JSON array")),
+        for (k, Object(g)) in fields
+            .ingredients
+            .map_or(Vec::new(), |l| l.0)
+            .into_iter()
+            .enumerate()
+        {
+            s.ingredients.push(IngredientSpec::from_fields(k, g)?);
         }
-        if let Some(v) = map.get("heat") {
-            s.heat = Some(SceneHeat::from_json(v)?);
+        if let Some(Object(h)) = fields.heat {
+            s.heat = Some(SceneHeat::from_fields(h)?);
         }
         // What only the parameters together can tell (θ in range, μ_k ≤ μ_s, ...).
         let mut config = SimConfig::default();
@@ -499,5 +396,97 @@ impl RecordedScene {
         if let Some(s) = self.seed {
             config.seed = s;
         }
+    }
+}
+
+// The scene as JSON: serde reads these (types, unknown fields, each refusal's path); the
+// `from_fields` functions above refuse the values the model would refuse. Every field is
+// optional here: a missing ingredient field is named by `IngredientSpec::from_fields`.
+
+/// The header's `"scene"` object.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFields {
+    #[serde(default, deserialize_with = "present")]
+    volume_m3: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    container: Option<Text>,
+    #[serde(default, deserialize_with = "present")]
+    lattice: Option<Text>,
+    #[serde(default, deserialize_with = "present")]
+    model: Option<Text>,
+    #[serde(default, deserialize_with = "present")]
+    parameters: Option<Object<ParameterFields>>,
+    #[serde(default, deserialize_with = "present")]
+    seed: Option<WholeNumber>,
+    #[serde(default, deserialize_with = "present")]
+    hz: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    ingredients: Option<List<Object<IngredientFields>>>,
+    #[serde(default, deserialize_with = "present")]
+    heat: Option<Object<HeatFields>>,
+}
+
+/// The scene's `"parameters"`: θ in degrees, the floor's friction coefficients.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParameterFields {
+    #[serde(default, deserialize_with = "present")]
+    repose_angle_deg: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    mu_static: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    mu_kinetic: Option<Number>,
+}
+
+/// One of the scene's `"ingredients"`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IngredientFields {
+    #[serde(default, deserialize_with = "present")]
+    name: Option<Text>,
+    #[serde(default, deserialize_with = "present")]
+    volume_m3: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    at: Option<FloorPoint>,
+    #[serde(default, deserialize_with = "present")]
+    radius_m: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    time_s: Option<Number>,
+}
+
+/// The scene's `"heat"`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HeatFields {
+    #[serde(default, deserialize_with = "present")]
+    burner_w: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    pan_temperature_c: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    food_temperature_c: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    room_temperature_c: Option<Number>,
+    #[serde(default, deserialize_with = "present")]
+    burner: Option<List<BurnerChange>>,
+}
+
+/// An ingredient's centre `[x, z]`, pan frame, m.
+struct FloorPoint([f64; 2]);
+
+impl<'de> Deserialize<'de> for FloorPoint {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        json_fields::numbers(deserializer, "must be [x, z], two numbers (m, pan frame)")
+            .map(FloorPoint)
+    }
+}
+
+/// One timed burner setting `[time s, power W]`.
+struct BurnerChange(f64, f64);
+
+impl<'de> Deserialize<'de> for BurnerChange {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        json_fields::numbers(deserializer, "must be [time s, power W], two numbers")
+            .map(|[time_s, power_w]| BurnerChange(time_s, power_w))
     }
 }

@@ -25,14 +25,22 @@
 //! `float_roundtrip` feature (correctly rounded), so recordings survive a write/read bit for bit.
 //!
 //! The parser is strict because a recording drives a physics model: a typo, a unit mix-up or a
-//! tracking glitch should stop the run with a line number rather than fling the rice.
+//! tracking glitch should stop the run with a line number rather than fling the rice. Each
+//! line is parsed as JSON, then read through serde derives (`#[serde(deny_unknown_fields)]`,
+//! `io/json_fields.rs`), so a field of the wrong type or one the format does not have is
+//! refused by its path; the checks of the values follow.
 
 use core::fmt;
 
+use serde::de::IgnoredAny;
+use serde::Deserialize;
 use serde_json::{Map, Value};
 
 use crate::base::math::{Quat, Vec3};
 pub use crate::base::report::MAX_POSITION_M;
+use crate::io::json_fields::{
+    self, present, FieldError, Number, Numbers, Object, Text, WholeNumber,
+};
 use crate::io::recorded_scene::RecordedScene;
 use crate::motion::pose::PanPose;
 use crate::tools::shape::ToolKind;
@@ -125,11 +133,9 @@ pub enum RecordingErrorKind {
     NotAnObject,
     /// A required field is absent.
     MissingField { field: &'static str },
-    /// A field has the wrong JSON type or array length.
-    WrongType {
-        field: &'static str,
-        expected: &'static str,
-    },
+    /// A field has the wrong JSON type or array length, or is not a field of the line: its
+    /// path and what is wrong (`must be a number`, `is unknown (expected one of …)`).
+    BadField { field: String, message: String },
     /// A number beyond the plausible range (`limit` is the largest accepted magnitude).
     OutOfRange {
         field: &'static str,
@@ -180,7 +186,7 @@ impl fmt::Display for RecordingErrorKind {
             Json { message, column } => write!(f, "malformed JSON at column {column}: {message}"),
             NotAnObject => write!(f, "expected a JSON object"),
             MissingField { field } => write!(f, "missing field \"{field}\""),
-            WrongType { field, expected } => write!(f, "field \"{field}\" must be {expected}"),
+            BadField { field, message } => write!(f, "field \"{field}\" {message}"),
             OutOfRange {
                 field,
                 value,
@@ -274,9 +280,10 @@ pub fn parse(text: &str) -> Result<Recording, RecordingError> {
     })
 }
 
-fn parse_object(line: &str) -> Result<Map<String, Value>, RecordingErrorKind> {
+/// Parses one line as a JSON object (returned as the `Value`, which is what serde reads).
+fn parse_object(line: &str) -> Result<Value, RecordingErrorKind> {
     match serde_json::from_str::<Value>(line) {
-        Ok(Value::Object(map)) => Ok(map),
+        Ok(value) if value.is_object() => Ok(value),
         Ok(_) => Err(RecordingErrorKind::NotAnObject),
         Err(e) => {
             // serde_json counts lines within this one line; the caller knows the file's line.
@@ -298,109 +305,183 @@ struct Header {
     tool: Option<ToolKind>,
 }
 
-/// A fixed field the header must carry with exactly this value.
-fn expect_field(
-    map: &Map<String, Value>,
-    field: &'static str,
-    expected: Value,
-) -> Result<(), RecordingErrorKind> {
-    match map.get(field) {
-        None => Err(RecordingErrorKind::MissingField { field }),
-        Some(v) if *v == expected => Ok(()),
-        Some(v) => Err(RecordingErrorKind::HeaderMismatch {
-            field,
-            found: v.to_string(),
-            expected: expected.to_string(),
-        }),
+/// The header's fields that say what the line is, read before the others so that a later
+/// version's header, with fields this parser does not know, is refused for its version.
+#[derive(Deserialize)]
+struct FormatFields {
+    #[serde(default, deserialize_with = "present")]
+    format: Option<Text>,
+    #[serde(default, deserialize_with = "present")]
+    version: Option<WholeNumber>,
+}
+
+/// The header line of a version this parser reads.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HeaderFields {
+    /// Read by [`FormatFields`].
+    #[serde(rename = "format")]
+    _format: IgnoredAny,
+    #[serde(rename = "version")]
+    _version: IgnoredAny,
+    units: Object<Units>,
+    frame: Text,
+    #[serde(default, deserialize_with = "present")]
+    description: Option<Text>,
+    #[serde(default, deserialize_with = "present")]
+    hz: Option<Number>,
+    /// Read by [`RecordedScene::from_json`], which names its fields `scene.…`.
+    #[serde(default, deserialize_with = "present")]
+    scene: Option<Value>,
+    #[serde(default, deserialize_with = "present")]
+    tool: Option<Text>,
+}
+
+/// The header's `units`: each must be the documented one.
+#[derive(Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+struct Units {
+    time: String,
+    position: String,
+    orientation: String,
+}
+
+/// One sample line; `tp` and `tq` with a tool in the header.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SampleFields {
+    t: Number,
+    p: Numbers<3>,
+    q: Numbers<4>,
+    #[serde(default, deserialize_with = "present")]
+    tp: Option<Numbers<3>>,
+    #[serde(default, deserialize_with = "present")]
+    tq: Option<Numbers<4>>,
+}
+
+/// The first of `fields` that `map` lacks. Looked for before the line is read, so that a
+/// misspelt required field (`"time"` for `"t"`) is reported as the missing one it stands for.
+fn require(map: &Map<String, Value>, fields: &[&'static str]) -> Result<(), RecordingErrorKind> {
+    match fields.iter().find(|f| !map.contains_key(**f)) {
+        Some(&field) => Err(RecordingErrorKind::MissingField { field }),
+        None => Ok(()),
     }
+}
+
+/// A refused field as the line's error.
+fn bad_field(e: FieldError) -> RecordingErrorKind {
+    RecordingErrorKind::BadField {
+        field: e.path,
+        message: e.message,
+    }
+}
+
+/// A field's JSON text, as found (for the messages that quote it).
+fn found(map: &Map<String, Value>, field: &str) -> String {
+    map.get(field).map_or_else(String::new, Value::to_string)
 }
 
 /// Validates the header (parsed once) and returns its description, scene and tool.
 fn parse_header(line: &str) -> Result<Header, RecordingErrorKind> {
     use RecordingErrorKind::*;
-    let map = parse_object(line)?;
-    match map.get("format") {
+    let value = parse_object(line)?;
+    let Some(map) = value.as_object() else {
+        return Err(NotAnObject);
+    };
+    if !map.contains_key("format") {
+        return Err(MissingHeader);
+    }
+    require(map, &["version"])?;
+    let what: FormatFields = json_fields::read(&value).map_err(|e| match e.path.as_str() {
+        "version" => UnsupportedVersion {
+            found: found(map, "version"),
+        },
+        _ => bad_field(e),
+    })?;
+    match what.format {
+        Some(Text(f)) if f == FORMAT => {}
+        Some(Text(f)) => return Err(UnknownFormat { found: f }),
         None => return Err(MissingHeader),
-        Some(Value::String(s)) if s == FORMAT => {}
-        Some(Value::String(s)) => return Err(UnknownFormat { found: s.clone() }),
-        Some(_) => {
-            return Err(WrongType {
-                field: "format",
-                expected: "a string",
-            })
+    }
+    let version = what.version.map(|v| v.0);
+    if version != Some(VERSION) && version != Some(VERSION_TOOL) {
+        return Err(UnsupportedVersion {
+            found: found(map, "version"),
+        });
+    }
+    require(map, &["units", "frame"])?;
+    let mismatch = |field: &'static str, expected: String| HeaderMismatch {
+        field,
+        found: found(map, field),
+        expected,
+    };
+    let expected_units = || {
+        let units = [
+            ("time", UNIT_TIME),
+            ("position", UNIT_POSITION),
+            ("orientation", UNIT_ORIENTATION),
+        ];
+        let units: Map<String, Value> = units
+            .map(|(k, v)| (k.into(), v.into()))
+            .into_iter()
+            .collect();
+        Value::Object(units).to_string()
+    };
+    let expected_frame = || Value::from(FRAME).to_string();
+    let header: HeaderFields = json_fields::read(&value).map_err(|e| {
+        // A fixed field's whole value is what is wrong, whichever part of it serde refused.
+        match e.path.split(['.', '[']).next() {
+            Some("units") => mismatch("units", expected_units()),
+            Some("frame") => mismatch("frame", expected_frame()),
+            Some("tool") => UnknownTool {
+                found: found(map, "tool"),
+            },
+            _ => bad_field(e),
+        }
+    })?;
+    let units = header.units.0;
+    if (
+        units.time.as_str(),
+        units.position.as_str(),
+        units.orientation.as_str(),
+    ) != (UNIT_TIME, UNIT_POSITION, UNIT_ORIENTATION)
+    {
+        return Err(mismatch("units", expected_units()));
+    }
+    if header.frame.0 != FRAME {
+        return Err(mismatch("frame", expected_frame()));
+    }
+    if let Some(Number(hz)) = header.hz {
+        if hz <= 0.0 {
+            return Err(BadRate { hz });
         }
     }
-    match map.get("version") {
-        None => return Err(MissingField { field: "version" }),
-        Some(v) if v.as_u64() == Some(VERSION) || v.as_u64() == Some(VERSION_TOOL) => {}
-        Some(v) => {
-            return Err(UnsupportedVersion {
-                found: v.to_string(),
-            })
-        }
-    }
-    expect_field(&map, "units", expected_units())?;
-    expect_field(&map, "frame", Value::from(FRAME))?;
-    match map.get("hz") {
-        None => {}
-        Some(Value::Number(n)) => {
-            let hz = n.as_f64().unwrap_or(f64::NAN);
-            if !(hz > 0.0 && hz.is_finite()) {
-                return Err(BadRate { hz });
-            }
-        }
-        Some(_) => {
-            return Err(WrongType {
-                field: "hz",
-                expected: "a number",
-            })
-        }
-    }
-    let scene = match map.get("scene") {
+    let scene = match &header.scene {
         None => None,
         Some(v) => Some(RecordedScene::from_json(v).map_err(|e| BadScene {
             field: e.field,
             message: e.message,
         })?),
     };
-    let description = match map.get("description") {
-        None => String::new(),
-        Some(Value::String(s)) => s.clone(),
-        Some(_) => {
-            return Err(WrongType {
-                field: "description",
-                expected: "a string",
-            })
-        }
-    };
     // The tool (version 2): `None` without one.
-    let version = map.get("version").and_then(Value::as_u64);
-    let tool = match map.get("tool") {
+    let tool = match header.tool {
         None => None,
-        Some(Value::String(s)) if version == Some(VERSION_TOOL) => {
-            Some(ToolKind::parse(s).ok_or(UnknownTool {
-                found: Value::from(s.as_str()).to_string(),
+        Some(Text(name)) if version == Some(VERSION_TOOL) => {
+            Some(ToolKind::parse(&name).ok_or(UnknownTool {
+                found: found(map, "tool"),
             })?)
         }
-        Some(v) => {
+        Some(_) => {
             return Err(UnknownTool {
-                found: v.to_string(),
+                found: found(map, "tool"),
             })
         }
     };
     Ok(Header {
-        description,
+        description: header.description.map_or_else(String::new, |d| d.0),
         scene,
         tool,
     })
-}
-
-fn expected_units() -> Value {
-    let mut units = Map::new();
-    units.insert("time".into(), UNIT_TIME.into());
-    units.insert("position".into(), UNIT_POSITION.into());
-    units.insert("orientation".into(), UNIT_ORIENTATION.into());
-    Value::Object(units)
 }
 
 /// Parses one sample line and checks it against the previous sample.
@@ -410,28 +491,32 @@ fn parse_sample(
     has_tool: bool,
 ) -> Result<Sample, RecordingErrorKind> {
     use RecordingErrorKind::*;
-    let map = parse_object(line)?;
-    let field = |name: &'static str| map.get(name).ok_or(MissingField { field: name });
+    let value = parse_object(line)?;
+    let Some(map) = value.as_object() else {
+        return Err(NotAnObject);
+    };
+    require(map, &["t", "p", "q"])?;
+    if has_tool {
+        require(map, &["tp", "tq"])?;
+    } else if map.contains_key("tp") || map.contains_key("tq") {
+        return Err(ToolPoseWithoutTool);
+    }
+    let SampleFields {
+        t: Number(time_s),
+        p: Numbers(p),
+        q: Numbers(q),
+        tp,
+        tq,
+    } = json_fields::read(&value).map_err(bad_field)?;
 
-    let time_s = field("t")?.as_f64().ok_or(WrongType {
-        field: "t",
-        expected: "a number",
-    })?;
-    let p: [f64; 3] = number_array(field("p")?, "p", "an array of 3 numbers")?;
-    let q: [f64; 4] = number_array(field("q")?, "q", "an array of 4 numbers")?;
-
-    // serde_json yields no NaN or infinity; the finiteness tests keep the checks total anyway.
-    if !time_s.is_finite() || time_s.abs() > MAX_TIME_S {
+    if time_s.abs() > MAX_TIME_S {
         return Err(OutOfRange {
             field: "t",
             value: time_s,
             limit: MAX_TIME_S,
         });
     }
-    if let Some(&value) = p
-        .iter()
-        .find(|v| !v.is_finite() || v.abs() > MAX_POSITION_M)
-    {
+    if let Some(&value) = p.iter().find(|v| v.abs() > MAX_POSITION_M) {
         return Err(OutOfRange {
             field: "p",
             value,
@@ -449,17 +534,7 @@ fn parse_sample(
         _ => {}
     }
 
-    let quat = Quat::from_array(q);
-    let norm = quat.norm();
-    if !norm.is_finite() || (norm - 1.0).abs() > QUAT_NORM_TOLERANCE {
-        return Err(NonUnitQuaternion { norm });
-    }
-    let orientation = if (norm - 1.0).abs() <= QUAT_KEEP_TOLERANCE {
-        quat
-    } else {
-        quat.normalized()
-    };
-
+    let orientation = unit_quaternion(q)?;
     let position_m = Vec3::from_array(p);
     if let Some(prev) = previous {
         let distance_m = (position_m - prev.pose.position_m).length();
@@ -467,42 +542,27 @@ fn parse_sample(
             return Err(PositionJump { distance_m });
         }
     }
-    let tool = if has_tool {
-        let tp: [f64; 3] = number_array(field("tp")?, "tp", "an array of 3 numbers")?;
-        let tq: [f64; 4] = number_array(field("tq")?, "tq", "an array of 4 numbers")?;
-        if let Some(&value) = tp
-            .iter()
-            .find(|v| !v.is_finite() || v.abs() > MAX_POSITION_M)
-        {
-            return Err(OutOfRange {
-                field: "tp",
-                value,
-                limit: MAX_POSITION_M,
-            });
-        }
-        let q = Quat::from_array(tq);
-        let norm = q.norm();
-        if !norm.is_finite() || (norm - 1.0).abs() > QUAT_NORM_TOLERANCE {
-            return Err(NonUnitQuaternion { norm });
-        }
-        let q = if (norm - 1.0).abs() <= QUAT_KEEP_TOLERANCE {
-            q
-        } else {
-            q.normalized()
-        };
-        let p = Vec3::from_array(tp);
-        if let Some(prev) = previous.and_then(|s| s.tool) {
-            let distance_m = (p - prev.position_m).length();
-            if distance_m > MAX_JUMP_M {
-                return Err(PositionJump { distance_m });
+    let tool = match (tp, tq) {
+        (Some(Numbers(tp)), Some(Numbers(tq))) => {
+            if let Some(&value) = tp.iter().find(|v| v.abs() > MAX_POSITION_M) {
+                return Err(OutOfRange {
+                    field: "tp",
+                    value,
+                    limit: MAX_POSITION_M,
+                });
             }
+            let q = unit_quaternion(tq)?;
+            let p = Vec3::from_array(tp);
+            if let Some(prev) = previous.and_then(|s| s.tool) {
+                let distance_m = (p - prev.position_m).length();
+                if distance_m > MAX_JUMP_M {
+                    return Err(PositionJump { distance_m });
+                }
+            }
+            Some(PanPose::new(p, q))
         }
-        Some(PanPose::new(p, q))
-    } else {
-        if map.contains_key("tp") || map.contains_key("tq") {
-            return Err(ToolPoseWithoutTool);
-        }
-        None
+        // `require` saw both with a tool and neither without.
+        _ => None,
     };
     Ok(Sample {
         time_s,
@@ -511,21 +571,19 @@ fn parse_sample(
     })
 }
 
-fn number_array<const N: usize>(
-    value: &Value,
-    field: &'static str,
-    expected: &'static str,
-) -> Result<[f64; N], RecordingErrorKind> {
-    let wrong = RecordingErrorKind::WrongType { field, expected };
-    let items = value.as_array().ok_or(wrong.clone())?;
-    if items.len() != N {
-        return Err(wrong);
+/// `q` as a unit quaternion: refused beyond [`QUAT_NORM_TOLERANCE`], re-normalised beyond
+/// [`QUAT_KEEP_TOLERANCE`], else kept verbatim.
+fn unit_quaternion(q: [f64; 4]) -> Result<Quat, RecordingErrorKind> {
+    let quat = Quat::from_array(q);
+    let norm = quat.norm();
+    if !norm.is_finite() || (norm - 1.0).abs() > QUAT_NORM_TOLERANCE {
+        return Err(RecordingErrorKind::NonUnitQuaternion { norm });
     }
-    let mut out = [0.0; N];
-    for (o, item) in out.iter_mut().zip(items) {
-        *o = item.as_f64().ok_or(wrong.clone())?;
-    }
-    Ok(out)
+    Ok(if (norm - 1.0).abs() <= QUAT_KEEP_TOLERANCE {
+        quat
+    } else {
+        quat.normalized()
+    })
 }
 
 impl Recording {
@@ -859,15 +917,7 @@ mod tests {
             (
                 HEADER.replace(r#""version":1"#, r#""version":1,"description":5"#),
                 1,
-                |k| {
-                    matches!(
-                        k,
-                        K::WrongType {
-                            field: "description",
-                            ..
-                        }
-                    )
-                },
+                |k| matches!(k, K::BadField { field, .. } if field == "description"),
             ),
             (HEADER.into(), 2, |k| matches!(k, K::NoSamples)),
             (with_header("\n\n"), 2, |k| matches!(k, K::NoSamples)),
@@ -895,12 +945,22 @@ mod tests {
             (
                 with_header(&format!("{ok0}\n{}", ok1.replace("[0,0.15,0]", "[0,0.15]"))),
                 3,
-                |k| matches!(k, K::WrongType { field: "p", .. }),
+                |k| matches!(k, K::BadField { field, .. } if field == "p"),
             ),
             (
                 with_header(&format!("{ok0}\n{}", ok1.replace("0.1,", "\"0.1\","))),
                 3,
-                |k| matches!(k, K::WrongType { field: "t", .. }),
+                |k| matches!(k, K::BadField { field, .. } if field == "t"),
+            ),
+            (
+                with_header(&format!("{ok0}\n{}", ok1.replace("}", ",\"colour\":1}"))),
+                3,
+                |k| matches!(k, K::BadField { field, .. } if field == "colour"),
+            ),
+            (
+                HEADER.replace(r#""version":1"#, r#""version":1,"colour":1"#),
+                1,
+                |k| matches!(k, K::BadField { field, .. } if field == "colour"),
             ),
             (
                 with_header(&format!(
@@ -978,6 +1038,55 @@ mod tests {
             message.starts_with("line 3: malformed JSON at column 17: EOF while parsing"),
             "{message}"
         );
+    }
+
+    #[test]
+    fn a_refused_field_is_named_with_what_it_must_be() {
+        let ok0 = sample_line(0.0, [0.0, 0.15, 0.0], [0.0, 0.0, 0.0, 1.0]);
+        for (text, message) in [
+            (
+                with_header(&ok0.replace("\"t\":0", "\"t\":\"0\"")),
+                r#"line 2: field "t" must be a number"#,
+            ),
+            (
+                with_header(&ok0.replace("[0,0,0,1]", "[0,0,1]")),
+                r#"line 2: field "q" must be an array of 4 numbers"#,
+            ),
+            (
+                with_header(&ok0.replace("\"t\"", "\"time\"")),
+                r#"line 2: missing field "t""#,
+            ),
+            (
+                with_header(&ok0.replace("}", ",\"colour\":1}")),
+                r#"line 2: field "colour" is unknown (expected one of t, p, q, tp, tq)"#,
+            ),
+            (
+                format!(
+                    "{}\n{ok0}",
+                    HEADER.replace(r#""version":1"#, r#""version":1,"colour":1"#)
+                ),
+                r#"line 1: field "colour" is unknown (expected one of format, version, units, frame, description, hz, scene, tool)"#,
+            ),
+            (
+                format!(
+                    "{}\n{ok0}",
+                    HEADER.replace(r#""version":1"#, r#""version":3,"colour":1"#)
+                ),
+                "line 1: unsupported version 3 (expected 1 or 2)",
+            ),
+            (
+                format!(
+                    "{}\n{ok0}",
+                    HEADER.replace(r#""time":"s","#, r#""time":"s","mass":"kg","#)
+                ),
+                concat!(
+                    r#"line 1: header field "units" is {"mass":"kg","orientation":"quaternion xyzw, pan-local to world","position":"m","time":"s"}"#,
+                    r#" (expected {"orientation":"quaternion xyzw, pan-local to world","position":"m","time":"s"})"#
+                ),
+            ),
+        ] {
+            assert_eq!(error_of(&text).to_string(), message, "{text}");
+        }
     }
 
     #[test]
