@@ -8,9 +8,10 @@
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::OnceLock;
 use std::time::Instant;
 
-use chahan::{replay, Simulation};
+use chahan::{replay, Simulation, Stage};
 use serde_json::{json, Value};
 
 use crate::args::CliError;
@@ -21,7 +22,7 @@ mod workload;
 
 mod toss_window;
 
-use workload::{Size, StageBench, Window, STAGES};
+use workload::{Size, Window};
 
 /// Time the step per lattice size (ns per point per step)
 ///
@@ -29,8 +30,8 @@ use workload::{Size, StageBench, Window, STAGES};
 /// ring lattices (331, 817, 1387, 2107 points) and square lattices of about 10^4, 10^5 and
 /// 10^6 points, in two windows: `spill` (from 0.25 s after the first spill, 0.5 s: every
 /// stage works) and `rest` (the last second, held at 60°). Prints ns per lattice point per
-/// step, each stage's ns per point (the stage functions called on a copy of the window's
-/// state), the bytes the step moves per point against a triad over f64 arrays of the same
+/// step, each stage's ns per point per step (the step's own per-stage timers, the window
+/// stepped again with them on), the bytes the step moves per point against a triad over f64 arrays of the same
 /// length (roofline), the fitted scaling exponent, Table 4.1 redone (slide-wall-to-wall
 /// replayed, steps per second), and the largest square lattice whose step stays under 2 ms
 /// of a 90 Hz frame. Where `node` and
@@ -233,10 +234,11 @@ struct WindowResult {
     /// Existence-probability particles per pan point, mean.
     ep_per_point: f64,
     free_fall_particles: f64,
-    /// Each stage's time on a copy of the window's state, s per call.
+    /// Each stage's time inside `Simulation::step` (its per-stage timers), s per step, mean
+    /// over the window stepped again with the timers on.
     stages_s: Vec<(&'static str, f64)>,
-    /// Sweeps the collapse stage ran when called on the copy.
-    stage_collapse_sweeps: u32,
+    /// Mean step time of that timed run, s (the timers' own cost is its excess over `step_s`).
+    timed_step_s: f64,
     /// The triad's bandwidth over f64 arrays of the lattice's length, bytes/s.
     triad_bytes_s: f64,
 }
@@ -275,9 +277,9 @@ impl SizeResult {
 ///   read, last carry written) 32; drawing (h, previous h, K read 24, decision read and
 ///   written 2, mesh height written 4) 30 — 190 B in all;
 /// - per sweep of the repose collapse: per neighbour pair its indices (8) and offset (16),
-///   per point its height read and written (16); the sweeps counted are those the collapse
-///   stage ran on the window's state (`sweeps_run`: sweeps that would repeat a sweep that
-///   moved nothing are skipped, though the step's stats count them);
+///   per point its height read and written (16); the sweeps counted are those the window's
+///   steps report (`StepStats::collapse_sweeps`: an upper bound, since sweeps that would
+///   repeat a sweep that moved nothing are counted but skipped);
 /// - per pushing step: both surface-moment passes (x, z, h: 48), the volume correction
 ///   (x, z, h read, h written: 32), the wall test's moments (24) and the pile limit's
 ///   previous heights per sweep (8) — counted by the share of steps that pushed.
@@ -288,7 +290,7 @@ fn bytes_per_point_step(pairs_per_point: f64, w: &WindowResult) -> f64 {
     let per_sweep = 24.0 * pairs_per_point + 16.0;
     let calls = 1.0 + w.push_fraction; // the wall test may collapse again
     let push = w.push_fraction * (48.0 + 32.0 + 24.0) + 8.0 * (calls - 1.0);
-    fixed + 8.0 * (calls - 1.0) + w.stage_collapse_sweeps as f64 * calls * per_sweep + push
+    fixed + 8.0 * (calls - 1.0) + w.sweeps_per_step * calls * per_sweep + push
 }
 
 impl WindowResult {
@@ -297,17 +299,10 @@ impl WindowResult {
     }
 }
 
-/// The stages' time per step: each stage once, the push's two (deformation surface, volume
-/// correction) by the share of steps that pushed, the moments twice on those.
+/// The stages' time per step (the timed run's step, less the timers' reading of the clock
+/// between stages).
 fn stage_sum_s(w: &WindowResult) -> f64 {
-    w.stages_s
-        .iter()
-        .map(|&(name, s)| match name {
-            "deformation_surface" | "volume_correction" => s * w.push_fraction,
-            "moments" => s * (1.0 + w.push_fraction),
-            _ => s,
-        })
-        .sum()
+    w.stages_s.iter().map(|&(_, s)| s).sum()
 }
 
 fn collapse_s(w: &WindowResult) -> f64 {
@@ -397,8 +392,8 @@ fn measure_replayed(
             Window::Spill => &mut result.spill,
             Window::Rest => &mut result.rest,
         };
-        let next = tilt.pose_at((wr.start_step + 1) as f64 / workload::HZ);
-        stage_times(snaps.get(win), next, wr, quick);
+        let steps = snaps.windows.len(win);
+        stage_times(snaps.get(win), tilt, wr.start_step, steps, wr);
         wr.triad_bytes_s = triad_bandwidth(points, quick);
     }
     (result, snaps)
@@ -441,12 +436,7 @@ fn measure_resampled(
             acc.add(t, step_stats(&sim), points);
         }
         let mut wr = acc.finish(start);
-        stage_times(
-            &snapshot,
-            tilt.pose_at((start + 1) as f64 * dt),
-            &mut wr,
-            false,
-        );
+        stage_times(&snapshot, tilt, start, count, &mut wr);
         wr.triad_bytes_s = triad_bandwidth(points, false);
         out.push(wr);
     }
@@ -522,32 +512,35 @@ fn pick_fastest(v: &mut [WindowResult]) -> WindowResult {
     v[0].clone()
 }
 
-/// Times each stage of [`STAGES`] on copies of `snapshot`: the median of several calls (each
-/// from the same copy), fewer where one call takes long.
+/// The stage timers' clock: seconds since its first reading.
+fn clock() -> f64 {
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
+
+/// Steps a copy of `snapshot` (at step `start`) through the `steps` steps of its window again
+/// with the step's per-stage timers on: each stage's mean time per step, and the timed run's
+/// mean step.
 fn stage_times(
     snapshot: &Simulation,
-    next_pose: chahan::PanPose,
+    tilt: &chahan::recording::Recording,
+    start: u64,
+    steps: u64,
     wr: &mut WindowResult,
-    quick: bool,
 ) {
-    let mut bench = StageBench::new(snapshot, next_pose);
-    let budget = if quick { 0.02 } else { 0.25 };
-    wr.stages_s.clear();
-    for &stage in STAGES.iter() {
-        let mut samples = Vec::new();
-        let started = Instant::now();
-        while samples.len() < 3 || (started.elapsed().as_secs_f64() < budget && samples.len() < 200)
-        {
-            bench.reset();
-            samples.push(time_it(|| bench.run(stage)));
-            if samples.len() >= 2 && started.elapsed().as_secs_f64() > 4.0 * budget.max(1.0) {
-                break;
-            }
+    let mut sim = snapshot.clone();
+    let dt = 1.0 / workload::HZ;
+    sim.set_stage_clock(Some(clock));
+    let t = time_it(|| {
+        for k in start + 1..=start + steps {
+            sim.step(dt, tilt.pose_at(k as f64 * dt))
+                .expect("recorded pose is valid");
         }
-        wr.stages_s.push((stage, median(&mut samples)));
-    }
-    bench.reset();
-    wr.stage_collapse_sweeps = bench.collapse_sweeps();
+    });
+    let times = sim.stage_times().expect("the clock is set");
+    let n = times.steps().max(1) as f64;
+    wr.stages_s = times.iter().map(|(s, t)| (s.name(), t / n)).collect();
+    wr.timed_step_s = t / n;
 }
 
 /// Bandwidth of the triad over three f64 arrays of `n` elements, bytes/s (24 B per
@@ -916,11 +909,11 @@ impl SizeResult {
             "triad_gb_s": r.triad_bytes_s / 1e9,
             "roofline_fraction": effective / r.triad_bytes_s,
             "stages_ns_per_point": stages,
+            "stages_timed_by": "Simulation::step's per-stage timers, the window stepped again",
             "stages_sum_over_step": stage_sum / r.step_s,
-            "repose_collapse_share": r.stages_s.iter().find(|s| s.0 == "repose_collapse").map_or(0.0, |s| s.1) / stage_sum,
-            "stage_collapse_sweeps": r.stage_collapse_sweeps,
-            "collapse_ns_per_point_sweep": collapse_s(r) * 1e9 / self.points as f64 / r.stage_collapse_sweeps.max(1) as f64,
-            "collapse_by_difference_ns_per_point": (r.step_s - (stage_sum - collapse_s(r))) * 1e9 / self.points as f64,
+            "timed_step_over_step": r.timed_step_s / r.step_s,
+            "repose_collapse_share": collapse_s(r) / stage_sum,
+            "collapse_ns_per_point_sweep": collapse_s(r) * 1e9 / self.points as f64 / r.sweeps_per_step.max(1.0),
         });
         for rt in wasm.runtimes() {
             if let Some(v) = wasm.find("size", &rt, &self.size.label()) {
@@ -1130,19 +1123,19 @@ fn print_tables(
         }
         println!();
         println!(
-            "{} window: stages, ns per point (called on a copy of the window's state)",
+            "{} window: stages, ns per point per step (timed inside Simulation::step)",
             win.name()
         );
         print!("  {:>8}", "points");
-        for s in STAGES {
-            print!(" {:>10}", short(s));
+        for s in Stage::ALL {
+            print!(" {:>8}", short(s.name()));
         }
         println!(" {:>8}", "Σ/step");
         for r in results {
             let w = r.window(win);
             print!("  {:>8}", r.points);
             for (_, t) in &w.stages_s {
-                print!(" {:>10.1}", 1e9 * t / r.points as f64);
+                print!(" {:>8.1}", 1e9 * t / r.points as f64);
             }
             println!(" {:>7.0}%", 100.0 * stage_sum_s(w) / w.step_s);
         }
@@ -1229,7 +1222,6 @@ fn print_tables(
 
 fn short(stage: &str) -> &str {
     match stage {
-        "moments" => "moments",
         "deformation_surface" => "surface",
         "volume_correction" => "volcorr",
         "repose_collapse" => "collapse",

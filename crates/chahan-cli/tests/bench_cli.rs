@@ -30,19 +30,18 @@ fn check_window(w: &Value) {
     let stages = w["stages_ns_per_point"]
         .as_object()
         .unwrap_or_else(|| panic!("no stages_ns_per_point in {w}"));
-    for name in [
-        "moments",
-        "deformation_surface",
-        "volume_correction",
-        "repose_collapse",
-        "spill_boundary",
-        "spill",
-        "free_fall",
-        "existence_probability",
-        "landed_heaps",
-    ] {
+    // Timed inside the step: a stage the window's steps skip (no push, no tool) reads 0, so
+    // each is finite and ≥ 0; those every step ends (asleep or not) took time.
+    for stage in chahan::Stage::ALL {
+        let v = stages[stage.name()]
+            .as_f64()
+            .unwrap_or_else(|| panic!("no stage `{}` in {w}", stage.name()));
+        assert!(v.is_finite() && v >= 0.0, "`{}` = {v}", stage.name());
+    }
+    for name in ["toss", "motion", "existence_probability"] {
         positive(&Value::Object(stages.clone()), name);
     }
+    positive(w, "stages_sum_over_step");
 }
 
 #[test]

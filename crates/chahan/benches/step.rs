@@ -1,5 +1,7 @@
 //! Criterion benchmarks of `Simulation::step` and of each stage, per lattice size and window
-//! (the workload of `benches/common/workload.rs`, shared with `chahan bench`). Throughput is
+//! (the workload of `benches/common/workload.rs`, shared with `chahan bench`). A stage's time
+//! is its share of the real step, read by the step's own per-stage timers
+//! (`Simulation::set_stage_clock`). Throughput is
 //! in lattice points, so criterion's "elem/s" is points per second; ns per point per step is
 //! its inverse.
 //!
@@ -7,6 +9,7 @@
 //! replay that seeds the big lattices comes first). `CHAHAN_BENCH_MAX_POINTS=20000` leaves
 //! the big lattices out; criterion's filter picks benchmarks, e.g. `-- step/spill`.
 
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
@@ -14,7 +17,14 @@ use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criteri
 #[path = "common/workload.rs"]
 mod workload;
 
-use workload::{Size, StageBench, Window, HZ, STAGES};
+use chahan::Stage;
+use workload::{Size, Window, HZ};
+
+/// The stage timers' clock: seconds since its first reading.
+fn clock() -> f64 {
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
 
 fn max_points() -> f64 {
     std::env::var("CHAHAN_BENCH_MAX_POINTS")
@@ -94,25 +104,28 @@ fn benches(c: &mut Criterion) {
         });
         g.finish();
 
-        let mut stages = StageBench::new(sim, next);
         let mut g = c.benchmark_group(format!("stage/{}", w.name()));
         g.sample_size(10)
             .warm_up_time(Duration::from_millis(100))
             .measurement_time(Duration::from_secs(if slow { 10 } else { 1 }))
             .throughput(Throughput::Elements(points as u64));
-        for stage in STAGES {
-            g.bench_with_input(BenchmarkId::new(stage, points), &stage, |b, &stage| {
-                b.iter_custom(|iters| {
-                    let mut total = Duration::ZERO;
-                    for _ in 0..iters {
-                        stages.reset();
-                        let t = Instant::now();
-                        stages.run(stage);
-                        total += t.elapsed();
-                    }
-                    total
-                })
-            });
+        for stage in Stage::ALL {
+            g.bench_with_input(
+                BenchmarkId::new(stage.name(), points),
+                &stage,
+                |b, &stage| {
+                    b.iter_custom(|iters| {
+                        let mut total = 0.0;
+                        for _ in 0..iters {
+                            let mut s = sim.clone();
+                            s.set_stage_clock(Some(clock));
+                            s.step(dt, next).expect("recorded pose is valid");
+                            total += s.stage_times().expect("clock set").seconds(stage);
+                        }
+                        Duration::from_secs_f64(total)
+                    })
+                },
+            );
         }
         g.finish();
     }

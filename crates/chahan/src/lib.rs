@@ -92,6 +92,8 @@ pub use base::report::{StepError, StepStats, Volumes, MAX_POSITION_M, MAX_STEP_S
 /// The seeded, counter-based hash the model draws its random numbers with (the same bits on
 /// every target): `uniform(seed, stream, index)` in [0, 1).
 pub use base::rng::uniform;
+/// Per-stage timers of the step off a clock the caller supplies ([`Simulation::set_stage_clock`]).
+pub use base::timers::{Clock, Stage, StageTimes};
 pub use heat::exchange::HeatFields;
 pub use heat::properties::HeatParams;
 /// The ranges heat settings are checked against (burner power, temperatures).

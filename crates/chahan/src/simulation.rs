@@ -8,6 +8,7 @@ use crate::base::params::{Model, Params};
 use crate::base::report::{
     StepError, StepStats, Volumes, MAX_POSITION_M, MAX_STEP_S, ORIENTATION_NORM_RANGE,
 };
+use crate::base::timers::{Stage, StageTimer};
 use crate::draw::existence_probability::{self, DrawSettings};
 use crate::draw::lattice_only;
 use crate::flow::repose_collapse;
@@ -32,6 +33,7 @@ use crate::toss::airborne::Airborne;
 use crate::toss::takeoff;
 
 mod cooking;
+mod timing;
 
 /// A sleeping pan wakes once either force it rests under changes by more than this fraction
 /// of its magnitude (1e-6: a turn of 6e-5°, far inside the repose collapse's own tolerance of
@@ -198,6 +200,8 @@ pub struct Simulation {
     additions: Vec<Addition>,
     /// The burner, the pan's temperature and the energy book, once heat is on (`heat/`).
     heat: Option<Heat>,
+    /// The per-stage timers' clock and times, while the caller times the step (`timing.rs`).
+    timer: Option<StageTimer>,
 }
 
 impl Simulation {
@@ -285,6 +289,7 @@ impl Simulation {
             ingredients: Vec::new(),
             additions: Vec::new(),
             heat: None,
+            timer: None,
             config,
         };
         sim.draw();
@@ -373,11 +378,13 @@ impl Simulation {
             return Err(StepError::TimeStep(dt_s));
         }
         let pose = validate_pose(pose)?;
+        self.start_timing();
         let p = self.config.params.clone();
         // Take-off and flight (issue 9): rice the floor no longer presses leaves it, flies, lands.
         // First, so that a step the wall undoes (back to the previous heights) keeps it gone.
         let stages = self.config.model.stages();
         let toss = stages.toss.then(|| self.toss_stage(dt_s, pose));
+        self.lap(Stage::Toss);
         self.pan
             .previous_height_m
             .copy_from_slice(&self.pan.height_m);
@@ -406,14 +413,19 @@ impl Simulation {
         let undisturbed = toss.is_none_or(|t| t.took_off_m3 == 0.0 && t.landed_m3 == 0.0)
             && self.airborne.volume_m3() == 0.0
             && self.tool.is_none();
-        if undisturbed && self.sleeps_on(&motion) {
+        let sleeps = undisturbed && self.sleeps_on(&motion);
+        self.lap(Stage::Motion);
+        if sleeps {
             self.stats = self.asleep.map(|a| a.stats).unwrap_or_default();
             // Heat still flows through a still pan (it moves no rice: the pan stays asleep).
             self.heat_stage(dt_s);
+            self.lap(Stage::Heat);
             self.settle_landed();
+            self.lap(Stage::Landed);
             self.step_index += 1;
             self.time_s += dt_s;
             self.draw_landed();
+            self.lap(Stage::Draw);
             return Ok(&self.stats);
         }
         self.asleep = None;
@@ -422,6 +434,7 @@ impl Simulation {
         let group = deformation_surface::moments(&self.pan.lattice, &self.pan.height_m);
         let force = motion.force_at(Vec3::new(group.centroid_m[0], 0.0, group.centroid_m[1]));
         self.stats.tilt_rad = libm::atan2(libm::hypot(force.x, force.z), -force.y);
+        self.lap(Stage::Moments);
         let mut pushed = None;
         if group.volume_m3 > 0.0 {
             let surface = if stages.printed_surface {
@@ -442,6 +455,7 @@ impl Simulation {
                     &mut self.stats,
                 )
             };
+            self.lap(Stage::Surface);
             if let Some((surface, added)) = surface {
                 volume_correction::add_and_correct(
                     &self.pan.lattice,
@@ -467,6 +481,7 @@ impl Simulation {
                     );
                 }
                 pushed = Some((surface, added));
+                self.lap(Stage::VolumeCorrection);
             }
         }
         // Spill boundaries (3.4–3.10) before the collapse, which pours over them as over a lip.
@@ -497,7 +512,9 @@ impl Simulation {
                 );
             }
         }
+        self.lap(Stage::SpillBoundary);
         self.tool_enter(dt_s);
+        self.lap(Stage::Tool);
         // The repose collapse is our extension: neither the printed model nor reference [14]'s.
         if stages.repose_collapse {
             // The push's pile limit first: where the wall holds the group, the step is undone
@@ -517,6 +534,7 @@ impl Simulation {
             };
             collapse.pile_moved_m3 = pile_moved_m3;
             self.stats.collapse_sweeps = collapse.sweeps;
+            self.lap(Stage::Collapse);
             if let Some((surface, added)) = pushed {
                 let held = self.slide.stop_at_wall(
                     &self.pan.lattice,
@@ -531,6 +549,7 @@ impl Simulation {
                 if held {
                     self.undo_push(spills);
                 }
+                self.lap(Stage::Wall);
             }
         }
 
@@ -549,29 +568,37 @@ impl Simulation {
             );
             self.pan_volume_m3 -= spilled + poured;
             self.stats.spilled_m3 = spilled + poured;
+            self.lap(Stage::Spill);
             self.free_fall_stage(dt_s, &motion, &a);
+            self.lap(Stage::FreeFall);
         } else {
             lattice_only::gather_thin_layers(
                 &self.pan.lattice,
                 &mut self.pan.height_m,
                 &mut self.pan.fields,
             );
+            self.lap(Stage::Spill);
         }
 
         // The tool pushes and scoops, its heap spills (after the collapse and the landing, so
         // that no rice is inside the tool at the end of the step).
         self.tool_stage(dt_s, spills);
+        self.lap(Stage::Tool);
 
         // Landed rice piles at its angle of repose on the plate and the counter.
         self.settle_landed();
+        self.lap(Stage::Landed);
 
         // Heat flows through the rice where it now lies, and through the rice in flight.
         self.heat_stage(dt_s);
+        self.lap(Stage::Heat);
 
         self.step_index += 1;
         self.time_s += dt_s;
         self.draw();
+        self.lap(Stage::Draw);
         self.fall_asleep(force);
+        self.lap(Stage::Sleep);
         Ok(&self.stats)
     }
 

@@ -5,3 +5,4 @@ pub mod math;
 pub mod params;
 pub mod report;
 pub mod rng;
+pub mod timers;
