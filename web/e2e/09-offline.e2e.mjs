@@ -31,6 +31,8 @@ export async function run(ctx) {
     assert(cached.some((p) => p.endsWith('/chahan.wasm')), `the model is cached (${cached.length} entries)`);
     assert(cached.some((p) => p.endsWith('/recordings/tip-out.jsonl')), 'the shipped recordings are cached');
     assert(cached.some((p) => /\/assets\/.*\.js$/.test(p)), 'the bundle is cached');
+    assert(cached.filter((p) => /\/assets\/noto-sans-jp-subset-\d+-.*\.woff2$/.test(p)).length === 2, 'the Japanese font subset (both weights) is cached');
+    assert(cached.some((p) => p.endsWith('/fonts/OFL.txt')), 'the font’s licence is cached');
 
     await server.close(); // offline from here on
     const refused = await page.evaluate(() => fetch(`/no-such-file-${Math.random()}`).then(() => false, () => true));
@@ -41,6 +43,8 @@ export async function run(ctx) {
     const t0 = await page.evaluate(() => window.__chahan.primary.sim.time());
     await waitUntil(page, (t0) => window.__chahan.primary.sim.time() > t0 + 0.2, t0, 60_000, 'the simulation to run offline');
     await waitUntil(page, () => document.querySelectorAll('[data-testid=shipped-recordings] option').length > 1, null, 30_000, 'the shipped recordings listed offline');
+    const font = await page.evaluate(() => [...document.fonts].filter((f) => f.family.includes('Chahan Noto Sans JP')).map((f) => f.status));
+    assert(font.length === 2 && font.every((s) => s === 'loaded'), `offline: the Japanese font loads from the cache (${JSON.stringify(font)})`);
     return { note: `${cached.length} cached entries; offline reload runs` };
   } finally {
     await page.close();

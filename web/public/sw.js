@@ -9,7 +9,7 @@
 const CACHE = 'chahan-v1';
 
 async function precacheList() {
-  const list = ['./', 'index.html', 'chahan.wasm', 'manifest.webmanifest', 'icon.svg', 'recordings/index.json'];
+  const list = ['./', 'index.html', 'chahan.wasm', 'manifest.webmanifest', 'icon.svg', 'recordings/index.json', 'fonts/OFL.txt'];
   try {
     const bundle = await (await fetch('precache.json', { cache: 'no-store' })).json();
     list.push(...bundle.files);

@@ -20,6 +20,7 @@ import { isSoftwareRenderer, QUALITY_LEVELS } from './scene/quality';
 import { LATTICE_PRESETS } from './sim/presets';
 import { findModel } from 'chahan';
 import type { Settings } from './ui/gui';
+import { loadCjkFont } from './ui/fonts';
 
 declare global {
   interface Window {
@@ -58,6 +59,9 @@ async function boot(): Promise<void> {
     ]);
     return;
   }
+  // The Japanese subset is small and local (precached): waited for, briefly, so that the first
+  // Japanese line and the VR panel's canvas draw with it rather than in boxes.
+  await Promise.race([loadCjkFont(), new Promise((r) => setTimeout(r, 1500))]);
   const { App } = await import('./app');
   const camera = params.get('cam')?.split(',').map(Number);
   // Bounded: a large cap would let one slow frame simulate (and cost) too much.

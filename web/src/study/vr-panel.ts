@@ -4,6 +4,7 @@
  */
 import * as THREE from 'three';
 import type { StudyMirror } from './panel';
+import { UI_FONT_STACK } from '../ui/fonts';
 
 export class VrPanel {
   readonly mesh: THREE.Mesh;
@@ -33,13 +34,13 @@ export class VrPanel {
     g.roundRect(0, 0, 1024, 512, 28);
     g.fill();
     g.fillStyle = '#ffe7b0';
-    g.font = 'bold 34px system-ui, sans-serif';
+    g.font = `bold 34px ${UI_FONT_STACK}`;
     let y = 60;
     for (const line of view.title.split('\n')) {
       y = wrap(g, line, 40, y, 944, 42);
     }
     g.fillStyle = '#f4f1ea';
-    g.font = '26px system-ui, sans-serif';
+    g.font = `26px ${UI_FONT_STACK}`;
     y += 16;
     for (const line of view.body.split('\n')) {
       y = wrap(g, line, 40, y, 944, 34);
