@@ -12,9 +12,23 @@ const IGNORED = [/GPU stall due to ReadPixels/, /GL Driver Message/, /Automatic 
 /**
  * Opens the app with `query` (quality=low and more substeps by default: SwiftShader renders a
  * few frames per second) and waits until it is running. Returns { page, errors }.
+ * The first-run guide (issue 22) is marked as seen unless `guide: true`: a test of something
+ * else meets the app as a returning user. With `guide: true` the page starts as a first run
+ * (the guide's memory cleared once; a reload keeps what the page remembered).
  */
-export async function openApp(ctx, query = '') {
+export async function openApp(ctx, query = '', { guide = false } = {}) {
   const page = await ctx.context.newPage();
+  await page.addInitScript((guide) => {
+    try {
+      if (!guide) localStorage.setItem('chahan.guide', 'dismissed');
+      else if (!sessionStorage.getItem('chahan.guide.fresh')) {
+        sessionStorage.setItem('chahan.guide.fresh', '1');
+        localStorage.removeItem('chahan.guide');
+      }
+    } catch {
+      // storage unavailable (about:blank before the app): nothing to set
+    }
+  }, guide);
   const errors = [];
   page.on('console', (m) => {
     if (m.type() === 'error' && !IGNORED.some((r) => r.test(m.text()))) errors.push(`console.error: ${m.text()}`);

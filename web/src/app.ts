@@ -12,7 +12,7 @@
  */
 import type GUI from 'lil-gui';
 import type * as THREE from 'three';
-import { Body, type ChahanModule } from './wasm/chahan';
+import { Body, BODY_EVERYWHERE, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
@@ -49,6 +49,8 @@ import { FriedRicePanel } from './study/fried-rice-panel';
 import { LESSON_POURS, type FriedRiceSnapshot, type LessonPour, browningHistogram } from './study/fried-rice';
 import { BROWNING_FIELD, TEMPERATURE_RAMP } from './scene/sim-view';
 import { readHeat } from './heat/report';
+import { Layout } from './app/layout';
+import { Guide, type GuideProbe } from './ui/guide';
 
 /** The lesson's rice comes from the fridge (as recordings/fried-rice.jsonl). */
 export const LESSON_FOOD_C = 5;
@@ -130,6 +132,10 @@ export class App {
   private readonly deferred: (() => void)[] = [];
   /** Adaptive drawing quality (never the simulation's lattice). */
   readonly quality: AdaptiveQuality;
+  /** The food framed clear of the panels (issue 22): each view's fit, re-measured a few times a second. */
+  readonly layout = new Layout();
+  /** The first-run guide (issue 22). */
+  readonly guide: Guide;
   /**
    * The user's scene settings while a replay runs in its recording's scene (app/recording-control
    * sets it); put back into the settings when the replay ends. null: the settings are the user's.
@@ -157,6 +163,7 @@ export class App {
     this.labels = h('div', { id: 'labels' });
     parent.append(this.labels);
     this.hud = new Hud(parent);
+    this.guide = new Guide(parent);
     // In the body, beside lil-gui's root: #app (position: fixed) is a stacking context below it.
     this.study = buildStudyPanel(this, document.body, (v) => this.vrPanel.show(v));
     this.devices = new Devices(this.control, this.stage.renderer.domElement);
@@ -210,6 +217,7 @@ export class App {
       plateBrowning: () => this.plateBrowning(),
     });
     this.hud.addButton('Fried-rice lesson', 'fried-rice-button', () => this.friedRice.toggle());
+    this.hud.guideButton.addEventListener('click', () => this.guide.toggle());
     if (opts.replaySpeed !== undefined) this.friedRice.speed = this.replaySpeed;
     if (opts.lesson === 'fried-rice') {
       if (opts.replay) this.friedRice.startReplay(opts.replay.endsWith('.jsonl') ? opts.replay : `${opts.replay}.jsonl`, this.replaySpeed);
@@ -517,13 +525,36 @@ export class App {
     this.sizzle.update(this.primary.view.heat?.evaporatingKgS ?? 0);
     if (!presenting) this.stage.controls.update();
     this.tossLesson?.update();
+    this.guide.update(time, () => this.guideProbe());
     this.friedRice?.update(time);
     if (this.study.open && time - this.platingAt > 250) {
       this.platingAt = time;
       this.study.update();
     }
     updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene);
+    if (!presenting) this.layout.update(time, dt, this.worlds, this.stage);
     this.stage.render(presenting ? [this.primary.scene] : this.worlds.map((w) => w.scene));
+  }
+
+  /** What the first-run guide reads to know a step is done. */
+  private guideProbe(): GuideProbe {
+    const sim = this.primary.sim;
+    const q = this.driver.current().q;
+    let ingredientM3 = 0;
+    for (const p of this.module.ingredientPresets) if (p.kind > 0 && sim.ingredientField(p.kind) >= 0) ingredientM3 += sim.ingredientVolume(p.kind, BODY_EVERYWHERE);
+    const v = sim.volumes();
+    const tool = this.toolControl;
+    return {
+      device: this.control.lastDevice,
+      tiltDeg: (2 * Math.acos(Math.min(1, Math.abs(q[3]))) * 180) / Math.PI,
+      ingredientM3,
+      airM3: v.air ?? 0,
+      toolKind: tool.kind,
+      toolHeightM: tool.offset[1],
+      toolTracked: tool.absolute !== null,
+      plateM3: v.plate ?? 0,
+      othersOpen: this.study.open || !!this.tossLesson?.open || this.friedRice.open,
+    };
   }
 
   /** Asks for a pour of `name` into the pan (an event handler's part: the frame pours it). */
@@ -569,6 +600,11 @@ export class App {
 
   stopReplay(): void {
     this.stepping.stopReplay();
+  }
+
+  /** Where each view draws its pan and plate now, and whether the framing has settled (e2e/24-layout). */
+  foodBounds(): { settled: boolean; views: ReturnType<Layout['screenBounds']> } {
+    return { settled: this.layout.settled, views: this.layout.screenBounds(this.worlds, this.stage) };
   }
 
   /** Test/automation hooks (also handy in the console): app/debug-hooks.ts. */

@@ -144,6 +144,7 @@ export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping
       status,
       ingredients: ingredientsInPan(w),
       heat: heatLines(w.view.heat),
+      heatActive: !!w.view.heat && (w.view.heat.burnerW > 0 || Math.abs(w.view.heat.panC - 20) > 10),
     },
     now,
   );

@@ -7,12 +7,16 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { Pose } from 'chahan';
+import { NO_FIT, type ViewFit } from './framing';
 
 export const COUNTER_HEIGHT = 0.9;
 /** Sim world origin in the room, m: counter top at table height, 0.4 m in front of the user. */
 export const SIM_ROOT_IN_ROOM: Pose = { p: [-0.05, COUNTER_HEIGHT, -0.42], q: [0, 0, 0, 1] };
 
 export type Quality = 'high' | 'low';
+
+/** The desktop camera's vertical field of view, degrees. */
+export const CAMERA_FOV = 45;
 
 export interface StageOptions {
   quality: Quality;
@@ -26,6 +30,10 @@ export class Stage {
   readonly camera: THREE.PerspectiveCamera;
   readonly controls: OrbitControls;
   readonly shadowMapSize: number;
+  /** Where the camera starts (its pose never changes): the layout frames the food from here. */
+  readonly home: THREE.PerspectiveCamera;
+  /** Each view's fit (app/layout.ts: the food clear of the panels); absent: the plain view. */
+  fits: ViewFit[] = [];
 
   constructor(readonly opts: StageOptions) {
     const low = opts.quality === 'low';
@@ -48,7 +56,7 @@ export class Stage {
     canvas.setAttribute('data-testid', 'canvas');
     opts.canvasParent.appendChild(canvas);
 
-    this.camera = new THREE.PerspectiveCamera(45, window.innerWidth / window.innerHeight, 0.02, 30);
+    this.camera = new THREE.PerspectiveCamera(CAMERA_FOV, window.innerWidth / window.innerHeight, 0.02, 30);
     const [rx, ry, rz] = SIM_ROOT_IN_ROOM.p;
     // The user's side: in front of the counter, looking down into the pan and over to the plate.
     this.camera.position.set(rx + 0.1, ry + 0.6, rz + 0.74);
@@ -67,6 +75,7 @@ export class Stage {
     this.controls.maxDistance = 2.5;
     this.controls.maxPolarAngle = Math.PI * 0.49;
     this.controls.update();
+    this.home = this.camera.clone();
     window.addEventListener('resize', () => this.resize());
   }
 
@@ -77,35 +86,55 @@ export class Stage {
     this.camera.updateProjectionMatrix();
   }
 
+  /** The views' rectangles (CSS px) for `n` scenes side by side. */
+  viewports(n: number): { x: number; w: number; h: number }[] {
+    const size = this.renderer.getSize(new THREE.Vector2());
+    const w = n > 1 ? Math.floor(size.x / n) : size.x;
+    return Array.from({ length: n }, (_, i) => ({ x: i * w, w, h: size.y }));
+  }
+
+  /**
+   * Sets `cam` (the camera or the home camera) up for view `i` of `n` with fit `fit`: a half
+   * view's field of view widened (a half-width view would cut off the pan and plate: most of the
+   * full view's horizontal extent stays visible), then the fit's view offset.
+   */
+  setView(cam: THREE.PerspectiveCamera, i: number, n: number, fit: ViewFit | null): void {
+    const vp = this.viewports(n)[i]!;
+    const full = window.innerWidth / window.innerHeight;
+    cam.aspect = vp.w / vp.h;
+    cam.fov = CAMERA_FOV;
+    if (n > 1) cam.fov = THREE.MathUtils.radToDeg(2 * Math.atan(Math.tan(THREE.MathUtils.degToRad(CAMERA_FOV / 2)) * Math.min(1.6, full / cam.aspect)));
+    if (fit && fit !== NO_FIT) cam.setViewOffset(vp.w, vp.h, fit.x, fit.y, vp.w / fit.k, vp.h / fit.k);
+    else cam.clearViewOffset();
+    cam.updateProjectionMatrix();
+  }
+
   /** Renders one scene full-screen, or several side by side (thesis Figs 4.2/4.3 comparison). */
   render(scenes: THREE.Scene[]): void {
     const r = this.renderer;
-    if (r.xr.isPresenting || scenes.length === 1) {
+    if (r.xr.isPresenting) {
+      r.setScissorTest(false);
+      r.render(scenes[0]!, this.camera);
+      return;
+    }
+    if (scenes.length === 1) {
+      // The fit stays on the camera: the mouse tool's aim casts its ray through the same projection.
+      this.setView(this.camera, 0, 1, this.fits[0] ?? null);
       r.setScissorTest(false);
       r.render(scenes[0]!, this.camera);
       return;
     }
     const size = r.getSize(new THREE.Vector2());
-    const w = Math.floor(size.x / scenes.length);
-    const aspect = this.camera.aspect;
-    const fov = this.camera.fov;
-    // A half-width view would cut off the pan and plate: widen the vertical field of view so
-    // that most of the full view's horizontal extent stays visible.
-    const tanHalf = Math.tan(THREE.MathUtils.degToRad(fov / 2)) * Math.min(1.6, aspect / (w / size.y));
-    this.camera.fov = THREE.MathUtils.radToDeg(2 * Math.atan(tanHalf));
-    this.camera.aspect = w / size.y;
-    this.camera.updateProjectionMatrix();
     r.setScissorTest(true);
-    scenes.forEach((s, i) => {
-      r.setViewport(i * w, 0, w, size.y);
-      r.setScissor(i * w, 0, w, size.y);
-      r.render(s, this.camera);
+    this.viewports(scenes.length).forEach((vp, i) => {
+      this.setView(this.camera, i, scenes.length, this.fits[i] ?? null);
+      r.setViewport(vp.x, 0, vp.w, vp.h);
+      r.setScissor(vp.x, 0, vp.w, vp.h);
+      r.render(scenes[i]!, this.camera);
     });
     r.setScissorTest(false);
     r.setViewport(0, 0, size.x, size.y);
-    this.camera.fov = fov;
-    this.camera.aspect = aspect;
-    this.camera.updateProjectionMatrix();
+    this.setView(this.camera, 0, 1, null);
   }
 }
 

@@ -27,6 +27,8 @@ export interface HudStats {
   ingredients?: { name: string; lacey: number; colour: number }[];
   /** Heat (issue 19): the burner, pan · food °C, hot · golden · burnt % (heatLines). */
   heat?: [string, string, string];
+  /** The burner is on or the pan is off room temperature: the pan's and the food's rows show. */
+  heatActive?: boolean;
 }
 
 const PARTS = [
@@ -46,6 +48,11 @@ export class Hud {
   private readonly laceyRow: HTMLElement;
   private laceyKey = '';
   private readonly error: HTMLElement;
+  private readonly heatRows: HTMLElement[];
+  /** The engine's figures, folded (open it to read them). */
+  readonly details: HTMLDetailsElement;
+  /** Brings back the first-run guide (the App wires it). */
+  readonly guideButton: HTMLButtonElement;
   private last = -Infinity;
 
   constructor(parent: HTMLElement) {
@@ -64,26 +71,36 @@ export class Hud {
     this.lacey = h('span', { class: 'num', 'data-testid': 'lacey' });
     this.laceyRow = h('div', { class: 'row', 'data-testid': 'lacey-row', hidden: true, title: 'Lacey mixing index per ingredient in the pan: 0 unmixed, 1 well mixed' }, h('span', {}, 'mixed (Lacey)'), this.lacey);
     this.error = h('div', { class: 'error', 'data-testid': 'error', role: 'alert' });
-    this.root = h(
-      'div',
-      { id: 'hud' },
-      h('div', { class: 'title' }, titleSvg(), ' ', h('b', {}, 'Chahan')),
+    // The learner's figures stay in view; the engine's (model and time, frame rate, step cost,
+    // lattice, input) fold behind "details" (issue 22: a first view of "ms per sim step" taught
+    // nothing). The heat rows past the burner show once there is heat to read.
+    this.heatRows = [stat('heat', 'pan · food'), stat('cooked', 'hot · golden · burnt')];
+    for (const r of this.heatRows) r.hidden = true;
+    this.details = h(
+      'details',
+      { class: 'details', 'data-testid': 'hud-details' },
+      h('summary', {}, 'details'),
       h('div', { class: 'sub', 'data-testid': 'model' }),
-      ...rows,
-      this.laceyRow,
-      stat('burner', 'burner'),
-      stat('heat', 'pan · food'),
-      stat('cooked', 'hot · golden · burnt'),
-      h('hr'),
       stat('fps', 'frames per second'),
       stat('ms-step', 'ms per sim step'),
       stat('sim-real', 'simulated / real time'),
       stat('lattice-points', 'lattice points'),
       stat('device', 'input'),
+    );
+    this.guideButton = h('button', { type: 'button', class: 'guide-button', 'data-testid': 'guide-button', title: 'The first steps, one at a time' }, 'guide');
+    this.root = h(
+      'div',
+      { id: 'hud', role: 'region', 'aria-label': 'What is where' },
+      h('div', { class: 'title' }, titleSvg(), ' ', h('b', {}, 'Chahan')),
+      h('div', { class: 'vols' }, ...rows),
+      this.laceyRow,
+      stat('burner', 'burner'),
+      ...this.heatRows,
+      h('div', { class: 'foot' }, this.details, this.guideButton),
       this.status,
       this.error,
     );
-    this.cells.set('model', this.root.querySelector('.sub') as HTMLElement);
+    this.cells.set('model', this.details.querySelector('.sub') as HTMLElement);
     const help = h(
       'details',
       { id: 'help', open: window.innerWidth > 1100 && window.innerHeight > 760 },
@@ -140,6 +157,8 @@ export class Hud {
       this.set('burner', s.heat[0]);
       this.set('heat', s.heat[1]);
       this.set('cooked', s.heat[2]);
+      const warm = s.heatActive === true;
+      for (const r of this.heatRows) if (r.hidden === warm) r.hidden = !warm;
     }
     this.setIngredients(s.ingredients ?? []);
   }
