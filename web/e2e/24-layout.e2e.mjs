@@ -85,11 +85,16 @@ const fmt = (r) => `[${Math.round(r.l)},${Math.round(r.t)} – ${Math.round(r.r)
 
 /** Waits for the framing to settle (a few re-measures), then checks every view against every panel. */
 async function check(page, state, failures, shots, always = false) {
-  await page.waitForTimeout(700);
+  // Settled: the framing has arrived and the panels have not moved since the last look (a
+  // panel that grows as its text changes is re-measured by the app within 200 ms).
+  await page.waitForTimeout(500);
   let m = await measure(page);
-  for (let k = 0; k < 40 && !m.settled; k++) {
-    await page.waitForTimeout(250);
-    m = await measure(page);
+  for (let k = 0; k < 40; k++) {
+    await page.waitForTimeout(400);
+    const next = await measure(page);
+    const same = JSON.stringify(next.panels) === JSON.stringify(m.panels);
+    m = next;
+    if (same && m.settled) break;
   }
   const size = `${await page.evaluate(() => `${innerWidth}×${innerHeight}`)}`;
   const before = failures.length;

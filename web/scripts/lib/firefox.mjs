@@ -6,7 +6,7 @@
  *
  * The pages it hands out are wrapped in the few Playwright-style calls the shared e2e tests use
  * (goto, waitForFunction(fn, arg, opts), textContent, selectOption, waitForTimeout, mouse,
- * keyboard, screenshot, addInitScript), so one test file runs in both browsers.
+ * keyboard, screenshot, addInitScript, isVisible, setViewportSize, fill), so one test file runs in both browsers.
  */
 import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
@@ -42,14 +42,17 @@ function wrapPage(page, downloads) {
     goto: (url) => page.goto(url, { waitUntil: 'load', timeout: 120_000 }),
     evaluate: (fn, arg) => page.evaluate(fn, arg),
     waitForFunction: (fn, arg, opts = {}) => page.waitForFunction(fn, { timeout: opts.timeout ?? 30_000, polling: opts.polling ?? 100 }, arg),
-    waitForSelector: (sel, opts = {}) => page.waitForSelector(sel, { timeout: opts.timeout ?? 30_000, hidden: opts.state === 'detached' || opts.state === 'hidden' }),
+    waitForSelector: (sel, opts = {}) => page.waitForSelector(sel, { timeout: opts.timeout ?? 30_000, hidden: opts.state === 'detached' || opts.state === 'hidden', visible: opts.state === 'visible' }),
+    isVisible: (sel) => page.evaluate((sel) => { const e = document.querySelector(sel); return !!e && e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden'; }, sel),
+    setViewportSize: ({ width, height }) => page.setViewport({ width, height }),
+    fill: (sel, value) => page.$eval(sel, (e, v) => { e.value = v; e.dispatchEvent(new Event('input', { bubbles: true })); e.dispatchEvent(new Event('change', { bubbles: true })); }, value),
     waitForTimeout: sleep,
     textContent: (sel) => page.$eval(sel, (e) => e.textContent),
     $: (sel) => page.$(sel),
     $$eval: (sel, fn) => page.$$eval(sel, fn),
     click: (sel) => page.$eval(sel, (e) => e.click()),
     selectOption: (sel, value) => page.select(sel, typeof value === 'string' ? value : value.value),
-    addInitScript: (fn) => page.evaluateOnNewDocument(fn),
+    addInitScript: (fn, arg) => page.evaluateOnNewDocument(fn, arg),
     screenshot: ({ path }) => page.screenshot({ path }),
     mouse: page.mouse,
     keyboard: page.keyboard,
