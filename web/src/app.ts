@@ -30,7 +30,7 @@ import type { StudyPanel } from './study/panel';
 import { VrPanel } from './study/vr-panel';
 import type { TossLessonPanel } from './study/toss-lesson';
 import { platingReport, type PlatingReport } from './study/plating';
-import type { ToolControl } from './input/tool-control';
+import { TOOL_NAMES, type ToolControl } from './input/tool-control';
 import { applyParams, applyQualityToWorld, createWorlds, disposeWorld, MOUND_RADIUS_M, readParams, recompileMaterials, updateViews, type World, type WorldResources } from './app/world';
 import { watchContextLoss } from './app/context-loss';
 import { debugState, xrGeometry, type DebugState } from './app/debug-hooks';
@@ -50,6 +50,7 @@ import { LESSON_POURS, type FriedRiceSnapshot, type LessonPour, browningHistogra
 import { BROWNING_FIELD, TEMPERATURE_RAMP } from './scene/sim-view';
 import { readHeat } from './heat/report';
 import { Layout } from './app/layout';
+import { ToolAim } from './app/tool-aim';
 import { Guide, type GuideProbe } from './ui/guide';
 
 /** The lesson's rice comes from the fridge (as recordings/fried-rice.jsonl). */
@@ -134,6 +135,8 @@ export class App {
   readonly quality: AdaptiveQuality;
   /** The food framed clear of the panels (issue 22): each view's fit, re-measured a few times a second. */
   readonly layout = new Layout();
+  /** The held tool's bounds, surface probe and contact marker (issue 22, item 7). */
+  readonly toolAim = new ToolAim();
   /** The first-run guide (issue 22). */
   readonly guide: Guide;
   /**
@@ -258,7 +261,7 @@ export class App {
     if (error) this.hud.showError(error);
     this.worlds[0]!.scene.add(this.vrPanel.mesh);
     this.vrPanel.mesh.position.set(SIM_ROOT_IN_ROOM.p[0] + 0.1, SIM_ROOT_IN_ROOM.p[1] + 0.55, SIM_ROOT_IN_ROOM.p[2] - 0.4);
-    this.worlds[0]!.simRoot.add(this.toolView.root);
+    this.worlds[0]!.simRoot.add(this.toolView.root, this.toolView.contact.root);
     if (!Number.isNaN(s.reposeDeg)) this.applyParams();
     this.applyQuality();
     this.afterReset();
@@ -486,6 +489,7 @@ export class App {
     // 1. polled devices (held keys/sticks integrate time: cap it so a stalled frame cannot
     //    swing the pan to its limit in one go)
     const xr = xrFrame && presenting ? { frame: xrFrame, ref: renderer.xr.getReferenceSpace() } : null;
+    this.toolAim.update(this.primary, this.toolControl);
     this.devices.poll(Math.min(dt, 0.1), presenting ? null : { camera: this.stage.camera, simRoot: this.primary.simRoot as THREE.Object3D }, xr);
     if (xr && this.study.open) {
       const nudge = this.devices.studyNudge();
@@ -517,6 +521,10 @@ export class App {
 
     // 3. views, HUD (the study's plating line 4 times a second), render
     updateViews(this.worlds, this.toolView);
+    {
+      const held = this.primary.sim.tool();
+      this.toolAim.place(this.toolView.contact, held.kind, held.pose, held.kind !== 0 && (this.primary.sim.volumes().tool ?? 0) > 1e-7);
+    }
     for (const w of this.worlds) {
       const heat = w.view.heat;
       const rig = w.view.panRig;
@@ -531,9 +539,26 @@ export class App {
       this.platingAt = time;
       this.study.update();
     }
-    updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene);
+    updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene, this.toolLine());
     if (!presenting) this.layout.update(time, dt, this.worlds, this.stage);
     this.stage.render(presenting ? [this.primary.scene] : this.worlds.map((w) => w.scene));
+  }
+
+  /** The HUD's "holding" line: the tool in hand and what moves it ('' when none). */
+  private toolLine(): string {
+    const t = this.toolControl;
+    if (t.kind === 0) return '';
+    const how = t.absolute ? 'VR' : t.input;
+    const gap = this.toolView.contact.gapM;
+    const c = this.toolView.contact;
+    const where = Number.isFinite(gap) ? (c.touching ? ' · in the rice' : ` · ${(gap * 100).toFixed(0)} cm above`) : '';
+    return `${TOOL_NAMES[t.kind]} (${how})${where}`;
+  }
+
+  /** Where the held tool's marker is (e2e/26-tool-aim). */
+  toolContact(): { visible: boolean; gapM: number; touching: boolean; offset: number[]; kind: number } {
+    const c = this.toolView.contact;
+    return { visible: c.root.visible, gapM: c.gapM, touching: c.touching, offset: [...this.toolControl.offset], kind: this.toolControl.kind };
   }
 
   /** What the first-run guide reads to know a step is done. */

@@ -119,7 +119,7 @@ export function ingredientsInPan(w: World): { name: string; lacey: number; colou
 }
 
 /** The HUD's line for the frame at `now` (ms): volumes, timing, model, device, replay/recording. */
-export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping, control: PanControl, stats: FrameStats, now: number, afterRecording = false): void {
+export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping, control: PanControl, stats: FrameStats, now: number, afterRecording = false, tool = ''): void {
   const w = worlds[0]!;
   const v: Volumes = w.sim.volumes();
   const r = stepping.replay;
@@ -144,6 +144,7 @@ export function updateHud(hud: Hud, worlds: readonly World[], stepping: Stepping
       status,
       ingredients: ingredientsInPan(w),
       heat: heatLines(w.view.heat),
+      tool,
       heatActive: !!w.view.heat && (w.view.heat.burnerW > 0 || Math.abs(w.view.heat.panC - 20) > 10),
     },
     now,

@@ -9,6 +9,7 @@
 import type { Pose, Quat, Vec3 } from '../wasm/chahan';
 import { isTextField } from './keyboard';
 import { PAN_REST_POSITION } from './pan-control';
+import { toolBlocked, type ToolWorld } from './tool-bounds';
 
 export type ToolKindCode = 0 | 1 | 2;
 export const TOOL_NAMES = ['none', 'spatula', 'ladle'] as const;
@@ -26,6 +27,9 @@ export const TOOL_LIMITS = { min: [-0.2, -0.15, -0.2] as Vec3, max: [0.4, 0.3, 0
  * at the floor, so a press always reaches the bottom of the rice.
  */
 export const TOOL_MOUSE = { move: 0.35, dip: 0.25, dipY: -0.03, hoverY: 0.12 };
+
+/** A tool taken up starts this far above the rice (its lowest point), m. */
+export const START_GAP_M = 0.015;
 
 export const TOOL_KEY_HELP: [string, string][] = [
   ['H', 'take up (hold) the spatula / the ladle / put it down'],
@@ -60,6 +64,12 @@ export class ToolControl {
   pressed = false;
   private readonly held = new Set<string>();
   private detach: (() => void) | null = null;
+  /** The pan and the plate as the frame last saw them: a move that would pass through either is refused (tool-bounds.ts). */
+  world: ToolWorld | null = null;
+  /** The rice's surface height under offset (x, z), as an offset y (the App raycasts the rice), or null. */
+  surfaceAt: ((x: number, z: number) => number | null) | null = null;
+  /** What last moved the tool (the HUD names it): keys, mouse, gamepad, VR. */
+  input = 'keys';
 
   attach(target: Pick<Window, 'addEventListener' | 'removeEventListener'>): void {
     const down = (e: Event) => this.onKey(e as KeyboardEvent, true);
@@ -88,20 +98,58 @@ export class ToolControl {
     if (!(e.code in KEYS)) return;
     // A move key takes the tool back from the mouse until the pointer moves again.
     if (down && KEYS[e.code]![0] !== 1 && KEYS[e.code]![0] !== 3) this.aim = null;
+    if (down) this.input = 'keys';
     if (down) this.held.add(e.code);
     else this.held.delete(e.code);
   }
 
-  /** none → spatula (upright, to push) → ladle (upright) → none; the tool starts above the pan. */
+  /**
+   * none → spatula (upright, to push) → ladle (upright) → none. The tool starts just above the
+   * rice (START_GAP_M over its surface where the App can say where that is, else 12 cm up), so
+   * a short dip reaches it.
+   */
   cycle(): void {
     this.kind = ((this.kind + 1) % 3) as ToolKindCode;
-    this.offset = [-0.06, 0.12, 0];
+    const [x, z] = [0, 0];
+    const surface = this.kind !== 0 ? this.surfaceAt?.(x, z) : null;
+    // The spatula stands on its tip, 4.5 cm below its origin; the ladle's origin is its bowl's bottom.
+    const y = surface !== null && surface !== undefined && Number.isFinite(surface) ? surface + START_GAP_M + (this.kind === 1 ? 0.045 : 0) : 0.12;
+    this.offset = [x, Math.min(TOOL_LIMITS.max[1], y), z];
     this.tilt = this.kind === 1 ? Math.PI / 2 : 0;
+    this.liftClear();
+  }
+
+  /** Whether the tool may be at `offset` with `tilt` (not through the pan's wall, the plate or the counter). */
+  allowed(offset: Vec3, tilt = this.tilt): boolean {
+    if (!this.world || this.kind === 0) return true;
+    return toolBlocked(this.kind, this.poseAt(offset, tilt), this.world) === null;
+  }
+
+  /** Moves to `offset`/`tilt` axis by axis, each step kept only where allowed (the tool slides along a wall). */
+  private moveTo(offset: Vec3, tilt: number): void {
+    const o = [...this.offset] as Vec3;
+    for (const i of [0, 2, 1]) {
+      if (o[i] === offset[i]) continue;
+      const t = [...o] as Vec3;
+      t[i] = offset[i]!;
+      if (this.allowed(t)) o[i] = t[i]!;
+    }
+    this.offset = o;
+    if (tilt !== this.tilt && this.allowed(o, tilt)) this.tilt = tilt;
+  }
+
+  /** A pan that moved into the tool lifts it clear (up to 12 cm, in 4 mm steps). */
+  private liftClear(): void {
+    if (this.allowed(this.offset)) return;
+    const o = [...this.offset] as Vec3;
+    for (let k = 0; k < 30 && !this.allowed(o); k++) o[1] = Math.min(TOOL_LIMITS.max[1], o[1] + 0.004);
+    this.offset = o;
   }
 
   /** Integrates held keys over dt seconds (the frame calls this once per frame). */
   poll(dt: number): void {
     if (this.kind === 0 || !(dt > 0)) return;
+    this.liftClear();
     if (this.aim) this.followAim(dt);
     for (const code of this.held) {
       const [axis, sign] = KEYS[code]!;
@@ -110,9 +158,9 @@ export class ToolControl {
         const speed = axis === 1 ? TOOL_SPEED.dip : TOOL_SPEED.move;
         const o = [...this.offset] as Vec3;
         o[axis] = Math.min(TOOL_LIMITS.max[axis]!, Math.max(TOOL_LIMITS.min[axis]!, o[axis]! + sign * speed * dt));
-        this.offset = o;
+        this.moveTo(o, this.tilt);
       } else {
-        this.tilt = Math.min(TOOL_LIMITS.tilt[1], Math.max(TOOL_LIMITS.tilt[0], this.tilt + sign * TOOL_SPEED.tilt * dt));
+        this.moveTo(this.offset, Math.min(TOOL_LIMITS.tilt[1], Math.max(TOOL_LIMITS.tilt[0], this.tilt + sign * TOOL_SPEED.tilt * dt)));
       }
     }
   }
@@ -121,8 +169,8 @@ export class ToolControl {
   nudge(d: Vec3, dTilt: number): void {
     if (this.kind === 0) return;
     const o = this.offset.map((v, i) => Math.min(TOOL_LIMITS.max[i]!, Math.max(TOOL_LIMITS.min[i]!, v + d[i]!))) as Vec3;
-    this.offset = o;
-    this.tilt = Math.min(TOOL_LIMITS.tilt[1], Math.max(TOOL_LIMITS.tilt[0], this.tilt + dTilt));
+    this.moveTo(o, Math.min(TOOL_LIMITS.tilt[1], Math.max(TOOL_LIMITS.tilt[0], this.tilt + dTilt)));
+    if (d[0] !== 0 || d[1] !== 0 || d[2] !== 0 || dTilt !== 0) this.input = 'gamepad';
     if (d[0] !== 0 || d[2] !== 0) this.aim = null;
   }
 
@@ -141,14 +189,20 @@ export class ToolControl {
     const dy = y - o[1];
     o[1] += Math.sign(dy) * Math.min(Math.abs(dy), TOOL_MOUSE.dip * dt);
     for (let i = 0; i < 3; i++) o[i] = Math.min(TOOL_LIMITS.max[i]!, Math.max(TOOL_LIMITS.min[i]!, o[i]!));
-    this.offset = o;
+    this.moveTo(o, this.tilt);
+    this.input = 'mouse';
   }
 
   /** The tool's world pose (sim frame): spatula tilted about z (tip towards +x goes down), ladle about its handle (x). */
   pose(): Pose {
     if (this.absolute) return { p: [...this.absolute.p] as Vec3, q: [...this.absolute.q] as Quat };
-    const p: Vec3 = [PAN_REST_POSITION[0] + this.offset[0], PAN_REST_POSITION[1] + this.offset[1], PAN_REST_POSITION[2] + this.offset[2]];
-    const h = 0.5 * this.tilt;
+    return this.poseAt(this.offset, this.tilt);
+  }
+
+  /** The pose the keys' targets `offset`, `tilt` give. */
+  private poseAt(offset: Vec3, tilt: number): Pose {
+    const p: Vec3 = [PAN_REST_POSITION[0] + offset[0], PAN_REST_POSITION[1] + offset[1], PAN_REST_POSITION[2] + offset[2]];
+    const h = 0.5 * tilt;
     const q: Quat = this.kind === 2 ? [Math.sin(h), 0, 0, Math.cos(h)] : [0, 0, -Math.sin(h), Math.cos(h)];
     return { p, q };
   }

@@ -296,6 +296,11 @@ export class SimView {
   }
 
   /** The pan rig (follows the pan's pose), e.g. to attach a label or the XR controller model. */
+  /** The rice surfaces of the pan and the plate (their heightfield meshes), for a ray from the tool. */
+  get riceSurfaces(): THREE.Mesh[] {
+    return [this.rigs[Body.Pan]!.field.mesh, this.rigs[Body.Plate]!.field.mesh];
+  }
+
   get panRig(): THREE.Group {
     return this.rigs[Body.Pan]!.group;
   }

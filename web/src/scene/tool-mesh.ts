@@ -74,9 +74,66 @@ export function buildLadle(): THREE.Group {
   return g;
 }
 
+/**
+ * Where the held tool meets the rice (issue 22, item 7: a depth cue): a soft dark contact
+ * shadow on the rice straight below the tool's lowest point, darker and tighter as the tool
+ * comes down, and a ring that turns the accent colour when the tool touches.
+ */
+export class ContactMarker {
+  readonly root = new THREE.Group();
+  private readonly shadow: THREE.Mesh<THREE.CircleGeometry, THREE.MeshBasicMaterial>;
+  private readonly ring: THREE.Mesh<THREE.RingGeometry, THREE.MeshBasicMaterial>;
+  /** The last gap between the tool's lowest point and the surface below it, m (NaN: none). */
+  gapM = Number.NaN;
+
+  constructor() {
+    this.root.name = 'tool-contact';
+    // A radial fade, black to clear (a DataTexture: no canvas needed, also in Node tests).
+    const n = 32;
+    const px = new Uint8Array(4 * n * n);
+    for (let y = 0; y < n; y++)
+      for (let x = 0; x < n; x++) {
+        const r = Math.hypot(x + 0.5 - n / 2, y + 0.5 - n / 2) / (n / 2);
+        px[4 * (y * n + x) + 3] = Math.round(255 * Math.max(0, 1 - r) ** 1.5);
+      }
+    const shadowTex = new THREE.DataTexture(px, n, n);
+    shadowTex.needsUpdate = true;
+    // Sized to the tools' footprints (the ladle's bowl is 9 cm across, the blade 10 cm wide).
+    this.shadow = new THREE.Mesh(new THREE.CircleGeometry(0.07, 32), new THREE.MeshBasicMaterial({ color: 0x000000, map: shadowTex, transparent: true, depthWrite: false, opacity: 0.5 }));
+    this.ring = new THREE.Mesh(new THREE.RingGeometry(0.05, 0.056, 48), new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, depthWrite: false, opacity: 0.9, side: THREE.DoubleSide }));
+    for (const m of [this.shadow, this.ring]) {
+      m.rotation.x = -Math.PI / 2;
+      m.renderOrder = 5;
+      this.root.add(m);
+    }
+    this.shadow.position.y = 0.0015;
+    this.ring.position.y = 0.002;
+    this.root.visible = false;
+  }
+
+  /** The tool touches the rice (a gap under 4 mm, or rice on it). */
+  touching = false;
+
+  /** Shows the marker at `hit` (the parent's frame) for a tool `gap` m above it; null hides it. */
+  place(hit: THREE.Vector3 | null, gap: number, carrying = false): void {
+    this.root.visible = hit !== null;
+    this.gapM = hit ? gap : Number.NaN;
+    this.touching = hit !== null && (gap <= 0.004 || carrying);
+    if (!hit) return;
+    this.root.position.copy(hit);
+    const near = Math.max(0, Math.min(1, 1 - gap / 0.12));
+    this.shadow.material.opacity = 0.25 + 0.6 * near;
+    this.shadow.scale.setScalar(1.4 - 0.5 * near);
+    const touching = this.touching;
+    this.ring.material.color.setHex(touching ? 0xf0b84a : 0xffffff);
+    this.ring.scale.setScalar(touching ? 1.15 : 0.8 + 0.2 * near);
+  }
+}
+
 /** Both tools, one shown at a time, and the rice on it. */
 export class ToolView {
   readonly root = new THREE.Group();
+  readonly contact = new ContactMarker();
   private readonly tools = [null, buildSpatula(), buildLadle()] as const;
   /** The rice on the tool, drawn as the pan's is: clumps of grains (`grains.ts`). */
   readonly rice: GrainInstances;

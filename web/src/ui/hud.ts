@@ -27,6 +27,8 @@ export interface HudStats {
   ingredients?: { name: string; lacey: number; colour: number }[];
   /** Heat (issue 19): the burner, pan · food °C, hot · golden · burnt % (heatLines). */
   heat?: [string, string, string];
+  /** The tool in hand, what moves it and how far above the rice it is ('' or absent: none). */
+  tool?: string;
   /** The burner is on or the pan is off room temperature: the pan's and the food's rows show. */
   heatActive?: boolean;
 }
@@ -49,6 +51,7 @@ export class Hud {
   private laceyKey = '';
   private readonly error: HTMLElement;
   private readonly heatRows: HTMLElement[];
+  private readonly toolRow: HTMLElement;
   /** The engine's figures, folded (open it to read them). */
   readonly details: HTMLDetailsElement;
   /** Brings back the first-run guide (the App wires it). */
@@ -74,6 +77,8 @@ export class Hud {
     // The learner's figures stay in view; the engine's (model and time, frame rate, step cost,
     // lattice, input) fold behind "details" (issue 22: a first view of "ms per sim step" taught
     // nothing). The heat rows past the burner show once there is heat to read.
+    this.toolRow = stat('tool-held', 'holding');
+    this.toolRow.hidden = true;
     this.heatRows = [stat('heat', 'pan · food'), stat('cooked', 'hot · golden · burnt')];
     for (const r of this.heatRows) r.hidden = true;
     this.details = h(
@@ -94,6 +99,7 @@ export class Hud {
       h('div', { class: 'title' }, titleSvg(), ' ', h('b', {}, 'Chahan')),
       h('div', { class: 'vols' }, ...rows),
       this.laceyRow,
+      this.toolRow,
       stat('burner', 'burner'),
       ...this.heatRows,
       h('div', { class: 'foot' }, this.details, this.guideButton),
@@ -161,6 +167,9 @@ export class Hud {
       for (const r of this.heatRows) if (r.hidden === warm) r.hidden = !warm;
     }
     this.setIngredients(s.ingredients ?? []);
+    const tool = s.tool ?? '';
+    this.set('tool-held', tool);
+    if (this.toolRow.hidden !== (tool === '')) this.toolRow.hidden = tool === '';
   }
 
   /** "egg 0.78 · scallion 0.91": a swatch, the name and the index (2 decimals) of each. */
