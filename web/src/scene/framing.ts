@@ -29,7 +29,7 @@ export const FRAME_MARGIN_PX = 8;
 /** The food is not zoomed beyond this (a tiny pan on a big screen stays as the camera sees it). */
 export const MAX_ZOOM = 1.35;
 /** Nor shrunk below this: a screen full of panels still shows a pan one can see. */
-export const MIN_ZOOM = 0.25;
+export const MIN_ZOOM = 0.12;
 
 export const overlaps = (a: Rect, b: Rect): boolean => a.l < b.r && b.l < a.r && a.t < b.b && b.t < a.b;
 
