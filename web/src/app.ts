@@ -176,8 +176,9 @@ export class App {
     this.devices.xr.onPrimary = () => this.study.primary();
     this.stepping = new Stepping(this);
     this.heatKeys.attach(window);
-    this.heatLegend = h('div', { id: 'heat-legend', 'data-testid': 'heat-legend', hidden: true }, h('div', { class: 'title' }, 'Heat view: rice temperature, °C (U)'), h('div', { class: 'bar', style: `background:${TEMPERATURE_RAMP.css()}` }), h('div', { class: 'ticks' }, ...[0, 40, 75, 100, 150, 220].map((c) => h('span', { style: `left:${((c / 220) * 100).toFixed(1)}%` }, c === 75 ? '75 hot' : String(c)))));
-    parent.append(this.heatLegend);
+    this.heatLegend = h('div', { id: 'heat-legend', 'data-testid': 'heat-legend', hidden: true }, h('div', { class: 'title' }, 'Heat view: rice temperature, °C (U)'), h('div', { class: 'bar', style: `background:${TEMPERATURE_RAMP.css()}` }), h('div', { class: 'ticks' }, ...[0, 40, 75, 150, 220].map((c) => h('span', { style: `left:${((c / 220) * 100).toFixed(1)}%` }, c === 75 ? '75 hot' : String(c)))));
+    // In the HUD, under its figures: never over the controls help or the buttons (issue 22).
+    this.hud.root.append(this.heatLegend);
     this.urlSpeed = this.replaySpeed = Math.max(0, Math.floor(opts.replaySpeed ?? 0));
     this.rebuild();
     readParams(this.primary.sim, this.settings);
