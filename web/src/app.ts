@@ -12,7 +12,7 @@
  */
 import type GUI from 'lil-gui';
 import type * as THREE from 'three';
-import { Body, type ChahanModule } from './wasm/chahan';
+import { Body, BODY_EVERYWHERE, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
@@ -30,7 +30,7 @@ import type { StudyPanel } from './study/panel';
 import { VrPanel } from './study/vr-panel';
 import type { TossLessonPanel } from './study/toss-lesson';
 import { platingReport, type PlatingReport } from './study/plating';
-import type { ToolControl } from './input/tool-control';
+import { TOOL_NAMES, type ToolControl } from './input/tool-control';
 import { applyParams, applyQualityToWorld, createWorlds, disposeWorld, MOUND_RADIUS_M, readParams, recompileMaterials, updateViews, type World, type WorldResources } from './app/world';
 import { watchContextLoss } from './app/context-loss';
 import { debugState, xrGeometry, type DebugState } from './app/debug-hooks';
@@ -49,6 +49,9 @@ import { FriedRicePanel } from './study/fried-rice-panel';
 import { LESSON_POURS, type FriedRiceSnapshot, type LessonPour, browningHistogram } from './study/fried-rice';
 import { BROWNING_FIELD, TEMPERATURE_RAMP } from './scene/sim-view';
 import { readHeat } from './heat/report';
+import { Layout } from './app/layout';
+import { ToolAim } from './app/tool-aim';
+import { Guide, type GuideProbe } from './ui/guide';
 
 /** The lesson's rice comes from the fridge (as recordings/fried-rice.jsonl). */
 export const LESSON_FOOD_C = 5;
@@ -130,6 +133,12 @@ export class App {
   private readonly deferred: (() => void)[] = [];
   /** Adaptive drawing quality (never the simulation's lattice). */
   readonly quality: AdaptiveQuality;
+  /** The food framed clear of the panels (issue 22): each view's fit, re-measured a few times a second. */
+  readonly layout = new Layout();
+  /** The held tool's bounds, surface probe and contact marker (issue 22, item 7). */
+  readonly toolAim = new ToolAim();
+  /** The first-run guide (issue 22). */
+  readonly guide: Guide;
   /**
    * The user's scene settings while a replay runs in its recording's scene (app/recording-control
    * sets it); put back into the settings when the replay ends. null: the settings are the user's.
@@ -157,6 +166,7 @@ export class App {
     this.labels = h('div', { id: 'labels' });
     parent.append(this.labels);
     this.hud = new Hud(parent);
+    this.guide = new Guide(parent);
     // In the body, beside lil-gui's root: #app (position: fixed) is a stacking context below it.
     this.study = buildStudyPanel(this, document.body, (v) => this.vrPanel.show(v));
     this.devices = new Devices(this.control, this.stage.renderer.domElement);
@@ -166,8 +176,9 @@ export class App {
     this.devices.xr.onPrimary = () => this.study.primary();
     this.stepping = new Stepping(this);
     this.heatKeys.attach(window);
-    this.heatLegend = h('div', { id: 'heat-legend', 'data-testid': 'heat-legend', hidden: true }, h('div', { class: 'title' }, 'Heat view: rice temperature, °C (U)'), h('div', { class: 'bar', style: `background:${TEMPERATURE_RAMP.css()}` }), h('div', { class: 'ticks' }, ...[0, 40, 75, 100, 150, 220].map((c) => h('span', { style: `left:${((c / 220) * 100).toFixed(1)}%` }, c === 75 ? '75 hot' : String(c)))));
-    parent.append(this.heatLegend);
+    this.heatLegend = h('div', { id: 'heat-legend', 'data-testid': 'heat-legend', hidden: true }, h('div', { class: 'title' }, 'Heat view: rice temperature, °C (U)'), h('div', { class: 'bar', style: `background:${TEMPERATURE_RAMP.css()}` }), h('div', { class: 'ticks' }, ...[0, 40, 75, 150, 220].map((c) => h('span', { style: `left:${((c / 220) * 100).toFixed(1)}%` }, c === 75 ? '75 hot' : String(c)))));
+    // In the HUD, under its figures: never over the controls help or the buttons (issue 22).
+    this.hud.root.append(this.heatLegend);
     this.urlSpeed = this.replaySpeed = Math.max(0, Math.floor(opts.replaySpeed ?? 0));
     this.rebuild();
     readParams(this.primary.sim, this.settings);
@@ -210,6 +221,7 @@ export class App {
       plateBrowning: () => this.plateBrowning(),
     });
     this.hud.addButton('Fried-rice lesson', 'fried-rice-button', () => this.friedRice.toggle());
+    this.hud.guideButton.addEventListener('click', () => this.guide.toggle());
     if (opts.replaySpeed !== undefined) this.friedRice.speed = this.replaySpeed;
     if (opts.lesson === 'fried-rice') {
       if (opts.replay) this.friedRice.startReplay(opts.replay.endsWith('.jsonl') ? opts.replay : `${opts.replay}.jsonl`, this.replaySpeed);
@@ -250,7 +262,7 @@ export class App {
     if (error) this.hud.showError(error);
     this.worlds[0]!.scene.add(this.vrPanel.mesh);
     this.vrPanel.mesh.position.set(SIM_ROOT_IN_ROOM.p[0] + 0.1, SIM_ROOT_IN_ROOM.p[1] + 0.55, SIM_ROOT_IN_ROOM.p[2] - 0.4);
-    this.worlds[0]!.simRoot.add(this.toolView.root);
+    this.worlds[0]!.simRoot.add(this.toolView.root, this.toolView.contact.root);
     if (!Number.isNaN(s.reposeDeg)) this.applyParams();
     this.applyQuality();
     this.afterReset();
@@ -478,6 +490,7 @@ export class App {
     // 1. polled devices (held keys/sticks integrate time: cap it so a stalled frame cannot
     //    swing the pan to its limit in one go)
     const xr = xrFrame && presenting ? { frame: xrFrame, ref: renderer.xr.getReferenceSpace() } : null;
+    this.toolAim.update(this.primary, this.toolControl);
     this.devices.poll(Math.min(dt, 0.1), presenting ? null : { camera: this.stage.camera, simRoot: this.primary.simRoot as THREE.Object3D }, xr);
     if (xr && this.study.open) {
       const nudge = this.devices.studyNudge();
@@ -509,6 +522,10 @@ export class App {
 
     // 3. views, HUD (the study's plating line 4 times a second), render
     updateViews(this.worlds, this.toolView);
+    {
+      const held = this.primary.sim.tool();
+      this.toolAim.place(this.toolView.contact, held.kind, held.pose, held.kind !== 0 && (this.primary.sim.volumes().tool ?? 0) > 1e-7);
+    }
     for (const w of this.worlds) {
       const heat = w.view.heat;
       const rig = w.view.panRig;
@@ -517,13 +534,53 @@ export class App {
     this.sizzle.update(this.primary.view.heat?.evaporatingKgS ?? 0);
     if (!presenting) this.stage.controls.update();
     this.tossLesson?.update();
+    this.guide.update(time, () => this.guideProbe());
     this.friedRice?.update(time);
     if (this.study.open && time - this.platingAt > 250) {
       this.platingAt = time;
       this.study.update();
     }
-    updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene);
+    updateHud(this.hud, this.worlds, this.stepping, this.control, st, time, this.inRecordingScene, this.toolLine());
+    if (!presenting) this.layout.update(time, dt, this.worlds, this.stage);
     this.stage.render(presenting ? [this.primary.scene] : this.worlds.map((w) => w.scene));
+  }
+
+  /** The HUD's "holding" line: the tool in hand and what moves it ('' when none). */
+  private toolLine(): string {
+    const t = this.toolControl;
+    if (t.kind === 0) return '';
+    const how = t.absolute ? 'VR' : t.input;
+    const gap = this.toolView.contact.gapM;
+    const c = this.toolView.contact;
+    const where = Number.isFinite(gap) ? (c.touching ? ' · in the rice' : ` · ${(gap * 100).toFixed(0)} cm above`) : '';
+    return `${TOOL_NAMES[t.kind]} (${how})${where}`;
+  }
+
+  /** Where the held tool's marker is (e2e/26-tool-aim). */
+  toolContact(): { visible: boolean; gapM: number; touching: boolean; offset: number[]; kind: number } {
+    const c = this.toolView.contact;
+    return { visible: c.root.visible, gapM: c.gapM, touching: c.touching, offset: [...this.toolControl.offset], kind: this.toolControl.kind };
+  }
+
+  /** What the first-run guide reads to know a step is done. */
+  private guideProbe(): GuideProbe {
+    const sim = this.primary.sim;
+    const q = this.driver.current().q;
+    let ingredientM3 = 0;
+    for (const p of this.module.ingredientPresets) if (p.kind > 0 && sim.ingredientField(p.kind) >= 0) ingredientM3 += sim.ingredientVolume(p.kind, BODY_EVERYWHERE);
+    const v = sim.volumes();
+    const tool = this.toolControl;
+    return {
+      device: this.control.lastDevice,
+      tiltDeg: (2 * Math.acos(Math.min(1, Math.abs(q[3]))) * 180) / Math.PI,
+      ingredientM3,
+      airM3: v.air ?? 0,
+      toolKind: tool.kind,
+      toolHeightM: tool.offset[1],
+      toolTracked: tool.absolute !== null,
+      plateM3: v.plate ?? 0,
+      othersOpen: this.study.open || !!this.tossLesson?.open || this.friedRice.open,
+    };
   }
 
   /** Asks for a pour of `name` into the pan (an event handler's part: the frame pours it). */
@@ -569,6 +626,11 @@ export class App {
 
   stopReplay(): void {
     this.stepping.stopReplay();
+  }
+
+  /** Where each view draws its pan and plate now, and whether the framing has settled (e2e/24-layout). */
+  foodBounds(): { settled: boolean; views: ReturnType<Layout['screenBounds']> } {
+    return { settled: this.layout.settled, views: this.layout.screenBounds(this.worlds, this.stage) };
   }
 
   /** Test/automation hooks (also handy in the console): app/debug-hooks.ts. */
