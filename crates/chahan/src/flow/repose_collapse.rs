@@ -73,6 +73,10 @@ pub struct FlowScratch {
     /// Heights at the start of a pass, m, where fields ride on the rice (each pair's move
     /// carries its share of what its source held then).
     start_m: Vec<f64>,
+    /// The pass's moves as applied, in pair order, where fields ride on the rice: (from, to,
+    /// height m), only the pairs that moved (most do not, and the fields' pass need not visit
+    /// them).
+    moves: Vec<(u32, u32, f64)>,
 }
 
 /// A solid over part of the lattice that the rice may not flow into — a cooking tool in the
@@ -196,6 +200,7 @@ pub fn flow(
         cap,
         in_m,
         start_m,
+        moves,
     } = scratch;
     let carries_fields = fields.count() > 0;
     for pass in 0..passes {
@@ -266,6 +271,7 @@ pub fn flow(
         if carries_fields {
             start_m.clear();
             start_m.extend_from_slice(height_m);
+            moves.clear();
         }
         let mut any = false;
         for (k, &[i, j]) in lattice.pairs.iter().enumerate() {
@@ -280,6 +286,13 @@ pub fn flow(
             }
             // The move as applied, for the fields' pass below.
             flux_m[k] = m;
+            if carries_fields {
+                if m > 0.0 {
+                    moves.push((i as u32, j as u32, m));
+                } else if m < 0.0 {
+                    moves.push((j as u32, i as u32, -m));
+                }
+            }
             height_m[i] -= m;
             height_m[j] += m;
             moved += m.abs();
@@ -294,7 +307,7 @@ pub fn flow(
         }
         // The fields ride on the pass: each point gives its top, what arrives lands on top.
         if carries_fields && any {
-            fields.apply_pass(&lattice.pairs, flux_m, start_m);
+            fields.apply_pass(moves, start_m);
         }
         // 4. The lip: what now stands above K pours over it.
         if carries_fields {

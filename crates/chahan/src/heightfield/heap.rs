@@ -105,6 +105,9 @@ struct PassScratch {
     arriving: Vec<Content>,
     out_m: Vec<f64>,
     in_m: Vec<f64>,
+    /// The points that give, and that receive, this pass (each once).
+    donors: Vec<u32>,
+    receivers: Vec<u32>,
 }
 
 /// Scratch is not state: two stores are equal when their fields are.
@@ -262,12 +265,11 @@ impl Fields {
             k[to] += v * area;
         }
     }
-    /// One Jacobi pass of pairwise moves (`repose_collapse::flow`): `flux_m[k]` of height moves
-    /// along `pairs[k]` (from the first point to the second where positive), every move
-    /// computed from the heights `start_m` at the pass's start. Each point gives the top of its
-    /// column, as much as all its moves take, to its receivers in proportion; what reaches a
-    /// point lands on what it kept.
-    pub fn apply_pass(&mut self, pairs: &[[u32; 2]], flux_m: &[f64], start_m: &[f64]) {
+    /// One Jacobi pass of pairwise moves (`repose_collapse::flow`): `moves` are (from, to,
+    /// height m > 0), in the flow's pair order, every move computed from the heights `start_m`
+    /// at the pass's start. Each point gives the top of its column, as much as all its moves
+    /// take, to its receivers in proportion; what reaches a point lands on what it kept.
+    pub fn apply_pass(&mut self, moves: &[(u32, u32, f64)], start_m: &[f64]) {
         if self.count() == 0 {
             return;
         }
@@ -278,56 +280,65 @@ impl Fields {
             mut arriving,
             mut out_m,
             mut in_m,
+            mut donors,
+            mut receivers,
         } = core::mem::take(&mut self.pass);
-        out_m.clear();
-        out_m.resize(n, 0.0);
-        in_m.clear();
-        in_m.resize(n, 0.0);
-        for (&[i, j], &m) in pairs.iter().zip(flux_m) {
-            let (i, j) = (i as usize, j as usize);
-            if m > 0.0 {
-                out_m[i] += m;
-                in_m[j] += m;
-            } else if m < 0.0 {
-                out_m[j] -= m;
-                in_m[i] -= m;
+        // `out_m` and `in_m` are all zero between passes (each is reset where it was used), so
+        // a pass costs what moves, not the lattice.
+        for v in [&mut out_m, &mut in_m] {
+            if v.len() != n {
+                v.clear();
+                v.resize(n, 0.0);
             }
+        }
+        donors.clear();
+        receivers.clear();
+        for &(from, to, m) in moves {
+            if out_m[from as usize] == 0.0 {
+                donors.push(from);
+            }
+            out_m[from as usize] += m;
+            if in_m[to as usize] == 0.0 {
+                receivers.push(to);
+            }
+            in_m[to as usize] += m;
         }
         // What leaves each point (its top), and what reaches it: one `Content` per point,
-        // written only where something leaves, zeroed after use where something arrives.
+        // written only where something leaves, zeroed after use where something arrives. Each
+        // point's take and put touch that point alone, so their order is free.
         leaving.resize(n, [0.0; MAX_FIELDS]);
         arriving.resize(n, [0.0; MAX_FIELDS]);
-        for i in 0..n {
-            if out_m[i] > 0.0 {
-                leaving[i] = self.take_top(i, start_m[i], out_m[i]);
-            }
+        for &i in &donors {
+            let i = i as usize;
+            leaving[i] = self.take_top(i, start_m[i], out_m[i]);
         }
-        for (&[i, j], &m) in pairs.iter().zip(flux_m) {
-            let (from, to, m) = if m > 0.0 {
-                (i as usize, j as usize, m)
-            } else if m < 0.0 {
-                (j as usize, i as usize, -m)
-            } else {
-                continue;
-            };
+        for &(from, to, m) in moves {
+            let (from, to) = (from as usize, to as usize);
             let share = m / out_m[from];
-            let (l, a) = (leaving[from], &mut arriving[to]);
-            for f in 0..count {
-                a[f] += l[f] * share;
+            let (l, a) = (&leaving[from], &mut arriving[to]);
+            for (a, l) in a[..count].iter_mut().zip(&l[..count]) {
+                *a += l * share;
             }
         }
-        for i in 0..n {
-            if in_m[i] > 0.0 {
-                let content = arriving[i];
-                self.put_top(i, start_m[i] - out_m[i], in_m[i], &content);
-                arriving[i] = [0.0; MAX_FIELDS];
-            }
+        for &i in &receivers {
+            let i = i as usize;
+            let content = arriving[i];
+            self.put_top(i, start_m[i] - out_m[i], in_m[i], &content);
+            arriving[i] = [0.0; MAX_FIELDS];
+        }
+        for &i in &donors {
+            out_m[i as usize] = 0.0;
+        }
+        for &i in &receivers {
+            in_m[i as usize] = 0.0;
         }
         self.pass = PassScratch {
             leaving,
             arriving,
             out_m,
             in_m,
+            donors,
+            receivers,
         };
     }
     /// Takes the share `share` of point `i`'s spill carry, as unit × m³.
