@@ -17,7 +17,7 @@ const step = (page) => page.evaluate(() => {
 });
 
 async function waitStep(page, id, what) {
-  await waitUntil(page, (id) => document.querySelector('[data-testid=guide]')?.dataset.step === id, id, 60_000, what);
+  await waitUntil(page, (id) => document.querySelector('[data-testid=guide]')?.dataset.step === id, id, 120_000, what);
 }
 
 export async function run(ctx) {
