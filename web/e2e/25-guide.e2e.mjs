@@ -44,7 +44,10 @@ export async function run(ctx) {
   s = await step(page);
   assert(/Y/.test(s.how), `the pour step names its key (${s.how})`);
   await page.keyboard.press('KeyY');
-  await waitStep(page, 'toss', 'the pour step to pass once an egg is poured');
+  await waitUntil(page, () => document.querySelector('[data-testid=guide]')?.dataset.step !== 'pour', null, 120_000, 'the pour step to pass once an egg is poured');
+  // The egg falls through the air: that is no toss, the guide must stop at "toss".
+  s = await step(page);
+  assert(s?.id === 'toss', `the egg's fall does not pass the toss step too (at "${s?.id}")`);
   await page.keyboard.press('KeyT');
   await waitStep(page, 'spatula', 'the toss step to pass once rice is in the air');
   s = await step(page);

@@ -12,7 +12,7 @@
  */
 import type GUI from 'lil-gui';
 import type * as THREE from 'three';
-import { Body, BODY_EVERYWHERE, type ChahanModule } from './wasm/chahan';
+import { Body, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
@@ -51,7 +51,7 @@ import { BROWNING_FIELD, TEMPERATURE_RAMP } from './scene/sim-view';
 import { readHeat } from './heat/report';
 import { Layout } from './app/layout';
 import { ToolAim } from './app/tool-aim';
-import { Guide, type GuideProbe } from './ui/guide';
+import { Guide, pouredAndTossed, type GuideProbe } from './ui/guide';
 
 /** The lesson's rice comes from the fridge (as recordings/fried-rice.jsonl). */
 export const LESSON_FOOD_C = 5;
@@ -566,15 +566,14 @@ export class App {
   private guideProbe(): GuideProbe {
     const sim = this.primary.sim;
     const q = this.driver.current().q;
-    let ingredientM3 = 0;
-    for (const p of this.module.ingredientPresets) if (p.kind > 0 && sim.ingredientField(p.kind) >= 0) ingredientM3 += sim.ingredientVolume(p.kind, BODY_EVERYWHERE);
+    const poured = pouredAndTossed(sim, this.module.ingredientPresets);
     const v = sim.volumes();
     const tool = this.toolControl;
     return {
       device: this.control.lastDevice,
       tiltDeg: (2 * Math.acos(Math.min(1, Math.abs(q[3]))) * 180) / Math.PI,
-      ingredientM3,
-      airM3: v.air ?? 0,
+      ingredientM3: poured.ingredientM3,
+      airM3: poured.tossedM3,
       toolKind: tool.kind,
       toolHeightM: tool.offset[1],
       toolTracked: tool.absolute !== null,

@@ -110,6 +110,23 @@ describe('tool bounds (issue 22, item 7)', () => {
     expect(Math.min(...toolPoints(1, t.pose()).map((p) => p[1]))).toBeGreaterThan(0.01 + 0.02);
   });
 
+  it('a spatula pushed against the wall and laid flat (B) gives way inwards: the tilt is never refused', () => {
+    const t = new ToolControl();
+    t.cycle(); // spatula, upright
+    t.world = world;
+    t.offset = [0, 0.02, 0];
+    t.onKey({ code: 'KeyV', repeat: false, target: null }, true);
+    for (let i = 0; i < 60; i++) t.poll(0.05);
+    t.onKey({ code: 'KeyV', repeat: false, target: null }, false);
+    const pushedX = t.offset[0];
+    t.onKey({ code: 'KeyB', repeat: false, target: null }, true);
+    for (let i = 0; i < 40; i++) t.poll(0.05);
+    t.onKey({ code: 'KeyB', repeat: false, target: null }, false);
+    expect(t.tilt).toBeLessThanOrEqual(0.05);
+    expect(toolBlocked(1, t.pose(), world)).toBeNull();
+    expect(t.offset[0]).toBeLessThan(pushedX); // moved in from the wall, not through it
+  });
+
   it('a tool taken up starts just above the rice surface the app reports', () => {
     const t = new ToolControl();
     t.surfaceAt = () => 0.03;

@@ -19,6 +19,10 @@ export const TOOL_SPEED = { move: 0.12, dip: 0.1, tilt: 1.6 };
 /** Limits of the tool's offset from the pan's rest position, m, and of its tilt, rad. */
 export const TOOL_LIMITS = { min: [-0.2, -0.15, -0.2] as Vec3, max: [0.4, 0.3, 0.2] as Vec3, tilt: [-0.3, Math.PI] as const };
 
+/** How far a tilt may move the tool out of a wall's way (inwards or up), m, and in what steps. */
+export const TILT_GIVE_WAY_M = 0.08;
+const TILT_GIVE_WAY_STEP_M = 0.004;
+
 /**
  * The mouse tool mode: the tool follows the pointer over the rice at up to `move` m/s (fast
  * enough to keep up with a hand, bounded so a jump of the pointer is no jump of the tool), and
@@ -135,7 +139,35 @@ export class ToolControl {
       if (this.allowed(t)) o[i] = t[i]!;
     }
     this.offset = o;
-    if (tilt !== this.tilt && this.allowed(o, tilt)) this.tilt = tilt;
+    if (tilt === this.tilt) return;
+    const room = this.allowed(o, tilt) ? o : this.roomToTilt(o, tilt);
+    if (room) {
+      this.offset = room;
+      this.tilt = tilt;
+    }
+  }
+
+  /**
+   * Where the tool may take tilt `tilt` near `o`: a blade laid flat next to the wall would pass
+   * through it, so the tool gives way — towards the pan's centre or up, whichever frees it
+   * first, by at most TILT_GIVE_WAY_M — rather than refusing the key (a tilt that never comes
+   * reads as a broken key). Null where nothing nearby is free.
+   */
+  private roomToTilt(o: Vec3, tilt: number): Vec3 | null {
+    const pan = this.world?.pan.pose.p;
+    const cx = pan ? pan[0] - PAN_REST_POSITION[0] : 0;
+    const cz = pan ? pan[2] - PAN_REST_POSITION[2] : 0;
+    const r = Math.hypot(o[0] - cx, o[2] - cz);
+    for (let s = TILT_GIVE_WAY_STEP_M; s <= TILT_GIVE_WAY_M + 1e-9; s += TILT_GIVE_WAY_STEP_M) {
+      if (r > 1e-9) {
+        const k = Math.max(0, 1 - s / r);
+        const inwards: Vec3 = [cx + (o[0] - cx) * k, o[1], cz + (o[2] - cz) * k];
+        if (this.allowed(inwards, tilt)) return inwards;
+      }
+      const up: Vec3 = [o[0], Math.min(TOOL_LIMITS.max[1], o[1] + s), o[2]];
+      if (this.allowed(up, tilt)) return up;
+    }
+    return null;
   }
 
   /** A pan that moved into the tool lifts it clear (up to 12 cm, in 4 mm steps). */

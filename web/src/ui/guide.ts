@@ -8,6 +8,7 @@
  * since they sit where it sits.
  */
 import type { DeviceName } from '../input/pan-control';
+import { Body, BODY_EVERYWHERE, type ChahanSim, type IngredientPreset } from '../wasm/chahan';
 import { h } from './dom';
 import { panels, releaseFocus } from './panels';
 
@@ -19,7 +20,7 @@ export interface GuideProbe {
   tiltDeg: number;
   /** Any ingredient (egg, scallion, ham) was poured into the pan, m³. */
   ingredientM3: number;
-  /** Rice in the air now, m³. */
+  /** Rice tossed into the air now (not an ingredient falling from its pour), m³. */
   airM3: number;
   /** The tool held (0 none, 1 spatula, 2 ladle) and how high its origin is above the pan at rest, m. */
   toolKind: number;
@@ -30,6 +31,24 @@ export interface GuideProbe {
   plateM3: number;
   /** Another panel is open where the guide sits. */
   othersOpen: boolean;
+}
+
+/**
+ * The probe's two model figures: every ingredient poured (wherever it is now), and the rice in
+ * the air that a toss put there — a pour falls through the air too, and what of the
+ * ingredients is on no body (pan, plate, counter) is not counted as tossed, or pouring an egg
+ * would pass the toss step as well.
+ */
+export function pouredAndTossed(sim: ChahanSim, presets: readonly IngredientPreset[]): { ingredientM3: number; tossedM3: number } {
+  let ingredientM3 = 0;
+  let offBodiesM3 = 0;
+  for (const p of presets) {
+    if (!(p.kind > 0 && sim.ingredientField(p.kind) >= 0)) continue;
+    const everywhere = sim.ingredientVolume(p.kind, BODY_EVERYWHERE);
+    ingredientM3 += everywhere;
+    offBodiesM3 += everywhere - sim.ingredientVolume(p.kind, Body.Pan) - sim.ingredientVolume(p.kind, Body.Plate) - sim.ingredientVolume(p.kind, Body.Counter);
+  }
+  return { ingredientM3, tossedM3: Math.max(0, (sim.volumes().air ?? 0) - offBodiesM3) };
 }
 
 export const GUIDE_STORAGE_KEY = 'chahan.guide';
