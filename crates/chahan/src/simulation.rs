@@ -777,6 +777,7 @@ impl Simulation {
                 plate_pose: &self.plate_pose,
                 counter: &mut self.counter,
                 counter_pose: &self.counter_pose,
+                repose_angle_rad: p.repose_angle_rad,
             },
         );
         self.pan_volume_m3 += landed.pan_m3 + returned;

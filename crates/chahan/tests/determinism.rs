@@ -121,13 +121,14 @@ impl Trace {
 }
 
 /// The slow tilt that spills to 70° (seed 7, 120 Hz, the default scene) digested over every
-/// step's heights, particles and volumes, recorded 2026-12-21 (commit 5daea63, native
-/// x86-64, without the `parallel` feature). Running the same build twice in one process
+/// step's heights, particles and volumes, recorded 2026-12-25 (rice landing on the plate
+/// and the counter rolls down slopes past repose, `Heap::deposit_rolling`; before, 2026-12-21
+/// at 5daea63: 0xff63_4b4f_a70c_56aa), native x86-64, without the `parallel` feature. Running the same build twice in one process
 /// proves nothing (no global state); this pins the bits across builds, features and
 /// machines, as a recording's replay promises (lib.rs: libm and a counter-based hash). A
 /// change to the model's arithmetic changes it on purpose: then record the new value, and
 /// say so in the commit.
-const SLOW_TILT_GOLDEN: u64 = 0xff63_4b4f_a70c_56aa;
+const SLOW_TILT_GOLDEN: u64 = 0x4ac0_11e8_0dad_7e72;
 
 /// Seed + scene + recording give the recorded bits: the slow tilt's digest equals
 /// [`SLOW_TILT_GOLDEN`], in this build whatever its features (the workspace's `cargo test`

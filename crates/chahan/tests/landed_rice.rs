@@ -60,3 +60,44 @@ fn rice_landed_on_the_plate_settles_no_steeper_than_the_angle_of_repose() {
         "the plate's rice stands {steepest} steeper than tan θ somewhere"
     );
 }
+
+/// A pour never stands on the plate above the cone its volume makes at the angle of repose:
+/// `V = π h³ / (3 tan² θ)` (a cone of slope θ), so `h = (3 V tan² θ / π)^⅓`. Rice that lands
+/// on a pile steeper than θ rolls down it; it does not stack into a column. Tip-out drops
+/// airborne columns of 15–20 mL at once: each once stood on one plate point, and the pile
+/// stood 66 cm high for a moment (8 times its cone). Checked after every step of tip-out
+/// and tilt-to-spill, with room for the lattice (half a repose step between neighbours) and
+/// a fifth over the cone.
+#[test]
+fn a_pour_onto_the_plate_never_stands_above_its_repose_cone() {
+    for (name, text) in [
+        ("tip-out", include_str!("../../../recordings/tip-out.jsonl")),
+        ("tilt-to-spill", TILT_TO_SPILL),
+    ] {
+        let rec = parse(text).expect("the shipped recording parses");
+        let mut config = SimConfig::default();
+        if let Some(scene) = &rec.scene {
+            scene.apply(&mut config);
+        }
+        let tan = config.params.repose_angle_rad.tan();
+        let mut sim = Simulation::new(config).expect("the scene builds");
+        let spacing = sim.plate().lattice.spacing_m;
+        let mut worst = (0.0f64, 0.0f64, 0u64);
+        chahan::replay::replay(&mut sim, &rec, 120.0, |s, k| {
+            let top = s.plate().height_m.iter().copied().fold(0.0, f64::max);
+            let cone = (3.0 * s.volumes().plate_m3 * tan * tan / std::f64::consts::PI).cbrt();
+            let bound = 1.2 * cone + 0.5 * tan * spacing;
+            if top / bound > worst.0 / worst.1.max(1e-9) {
+                worst = (top, bound, k);
+            }
+        })
+        .expect("replays");
+        assert!(
+            worst.0 <= worst.1,
+            "{name}: at step {} the plate's rice stood {:.1} mm high, over its repose cone's bound {:.1} mm",
+            worst.2,
+            worst.0 * 1e3,
+            worst.1 * 1e3
+        );
+    }
+}

@@ -356,6 +356,7 @@ fn rice_falling_onto_the_tool_lands_on_it() {
                     plate_pose: &plate_pose,
                     counter: bc,
                     counter_pose: &counter_pose,
+                    repose_angle_rad: p.repose_angle_rad,
                 },
             );
             tool.finish(

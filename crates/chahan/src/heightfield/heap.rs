@@ -19,6 +19,11 @@ pub const MAX_FIELDS: usize = 8;
 /// (entries past the simulation's field count stay 0).
 pub type Content = [f64; MAX_FIELDS];
 
+/// At most this many pieces a parcel landing on the plate or the counter is cut into
+/// ([`Heap::deposit_rolling`]): a bound on the work for a parcel of any size; 64 pieces of
+/// `½ tan θ · spacing` is a column of 28 cm on the plate's 1 cm lattice.
+const MAX_LANDING_PIECES: f64 = 64.0;
+
 /// `share` of `content` (what that share of a parcel's volume carries).
 #[inline]
 pub fn portion(content: &Content, share: f64) -> Content {
@@ -557,6 +562,67 @@ impl Heap {
             .put_top_m3(i, h, dh, content, self.lattice.cell_area_m2);
         self.height_m[i] += dh;
         self.disturbed = true;
+    }
+
+    /// Lands `volume_m3` carrying `content` where rice falling at (x, z) comes to rest on a
+    /// heap that has no slide of its own (the plate, the counter): the sandpile rule — a grain
+    /// does not stay on a slope past repose. The parcel lands in pieces no taller than half the
+    /// repose step between neighbours (`½ tan θ · spacing`: an airborne column of a tip-out is
+    /// 15–20 mL, 12–17 cm on one plate point); each piece rolls from the nearest point to the
+    /// steepest strictly lower neighbour for as long as its top would stand there steeper than
+    /// `repose_rad` over that neighbour. A pour so builds a cone at the angle of repose
+    /// (Jaeger, Nagel & Behringer 1996), not a column on one point that the rate flow drains
+    /// only at the avalanche's speed (tip-out had stood 66 cm high for a moment). Heights fall
+    /// strictly along a walk, so it ends.
+    pub fn deposit_rolling(
+        &mut self,
+        x: f64,
+        z: f64,
+        volume_m3: f64,
+        content: &Content,
+        repose_rad: f64,
+    ) {
+        let area = self.lattice.cell_area_m2;
+        let tan = libm::tan(repose_rad);
+        let piece_max_m = 0.5 * tan * self.lattice.spacing_m;
+        let total_dh = volume_m3 / area;
+        let pieces = libm::ceil(total_dh / piece_max_m).clamp(1.0, MAX_LANDING_PIECES) as usize;
+        let dh = total_dh / pieces as f64;
+        let piece_content = content.map(|c| c / pieces as f64);
+        let start = self.lattice.nearest(x, z);
+        for _ in 0..pieces {
+            let i = self.roll_down(start, dh, tan);
+            self.fields
+                .put_top_m3(i, self.height_m[i], dh, &piece_content, area);
+            self.height_m[i] += dh;
+        }
+        self.disturbed = true;
+    }
+
+    /// Where `dh_m` put on point `from` comes to rest: the walk of [`Heap::deposit_rolling`].
+    fn roll_down(&self, from: usize, dh_m: f64, tan_repose: f64) -> usize {
+        let (px, pz, h) = (&self.lattice.x, &self.lattice.z, &self.height_m);
+        let mut i = from;
+        loop {
+            let top = h[i] + dh_m;
+            let mut next = None;
+            let mut steepest = tan_repose;
+            for &j in self.lattice.neighbours_of(i) {
+                let j = j as usize;
+                if h[j] >= h[i] {
+                    continue;
+                }
+                let slope = (top - h[j]) / libm::hypot(px[i] - px[j], pz[i] - pz[j]);
+                if slope > steepest {
+                    steepest = slope;
+                    next = Some(j);
+                }
+            }
+            match next {
+                Some(j) => i = j,
+                None => return i,
+            }
+        }
     }
 
     /// Lands a column of `volume_m3` (its floor layer `floor_m3` of it) carrying `layers`

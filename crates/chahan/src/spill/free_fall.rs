@@ -138,6 +138,9 @@ pub struct Bodies<'a> {
     pub plate_pose: &'a PanPose,
     pub counter: &'a mut Heap,
     pub counter_pose: &'a PanPose,
+    /// The loose rice's angle of repose, rad: rice landing on the plate or the counter rolls
+    /// down what is steeper ([`Heap::deposit_rolling`]).
+    pub repose_angle_rad: f64,
 }
 
 /// Where rice spilling over boundary A at (x, z) crosses the rim. It runs downhill — along
@@ -526,7 +529,13 @@ impl FreeFall {
                 let j = bodies.plate.lattice.nearest(on_plate.x, on_plate.z);
                 if on_plate.y <= bodies.plate.height_m[j] + r {
                     let v = p.volume_m3;
-                    bodies.plate.deposit(on_plate.x, on_plate.z, v, &p.content);
+                    let repose = bodies
+                        .plate
+                        .packed_repose_angle_rad
+                        .unwrap_or(bodies.repose_angle_rad);
+                    bodies
+                        .plate
+                        .deposit_rolling(on_plate.x, on_plate.z, v, &p.content, repose);
                     landed.plate_m3 += v;
                     self.particles.swap_remove(i);
                     continue;
@@ -539,7 +548,13 @@ impl FreeFall {
                     .counter
                     .container
                     .clamp_inside(on_counter.x, on_counter.z, 0.0);
-                bodies.counter.deposit(c[0], c[1], v, &p.content);
+                let repose = bodies
+                    .counter
+                    .packed_repose_angle_rad
+                    .unwrap_or(bodies.repose_angle_rad);
+                bodies
+                    .counter
+                    .deposit_rolling(c[0], c[1], v, &p.content, repose);
                 landed.counter_m3 += v;
                 self.particles.swap_remove(i);
                 continue;

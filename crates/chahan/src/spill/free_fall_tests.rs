@@ -59,6 +59,7 @@ impl World {
                 plate_pose: &self.plate_pose,
                 counter: &mut self.counter,
                 counter_pose: &self.counter_pose,
+                repose_angle_rad: 0.7,
             },
         )
     }

@@ -421,6 +421,7 @@ impl Tool {
                     plate_pose: b.plate_pose,
                     counter: b.counter,
                     counter_pose: b.counter_pose,
+                    repose_angle_rad: sim.repose_angle_rad,
                 },
             );
             // Particles that left the tool's edge fly on in the pan's pool, which knows the pan.
