@@ -48,8 +48,22 @@ export async function run(ctx) {
   // The egg falls through the air: that is no toss, the guide must stop at "toss".
   s = await step(page);
   assert(s?.id === 'toss', `the egg's fall does not pass the toss step too (at "${s?.id}")`);
+  // The most rice in the air at any frame while waiting, for the message if the step never passes.
+  await page.evaluate(() => {
+    window.__peakAir = 0;
+    const tick = () => {
+      window.__peakAir = Math.max(window.__peakAir, window.__chahan.debugState().volumes.air ?? 0);
+      if (document.querySelector('[data-testid=guide]')?.dataset.step === 'toss') requestAnimationFrame(tick);
+    };
+    tick();
+  });
   await page.keyboard.press('KeyT');
-  await waitStep(page, 'spatula', 'the toss step to pass once rice is in the air');
+  try {
+    await waitStep(page, 'spatula', 'the toss step to pass once rice is in the air');
+  } catch (e) {
+    const peak = await page.evaluate(() => window.__peakAir);
+    throw new Error(`${e.message}\n  most rice in the air at any frame since T: ${(peak * 1e6).toFixed(1)} mL`);
+  }
   s = await step(page);
   assert(/H/.test(s.how), `the spatula step names its key (${s.how})`);
   await page.keyboard.press('KeyH');

@@ -106,6 +106,8 @@ export class App {
   private readonly stats: FrameStats = { fps: 0, msPerStep: 0, simPerReal: 1 };
   private contextLost = false;
   private platingAt = -Infinity;
+  /** See noteTossed, m³. */
+  private tossedPeakM3 = 0;
   private signature = '';
   /** Pours asked for by a key or a button since the last frame (the frame pours them). */
   private readonly pourRequests: PourName[] = [];
@@ -510,12 +512,16 @@ export class App {
       steps = 0;
       while (steps < this.replaySpeed && this.stepping.replay && !this.stepping.error) {
         this.stepping.step(SIM_DT);
+        this.noteTossed();
         steps++;
       }
       this.stepper.reset();
     } else {
       this.driver.beginFrame(this.stepper.stepsFor(dt));
-      steps = this.stepper.advance(dt, (h) => this.stepping.step(h)).steps;
+      steps = this.stepper.advance(dt, (h) => {
+        this.stepping.step(h);
+        this.noteTossed();
+      }).steps;
     }
     if (steps > 0) st.msPerStep += ((performance.now() - t0) / steps - st.msPerStep) * 0.1;
     if (dt > 0) st.simPerReal += ((steps * SIM_DT) / dt - st.simPerReal) * Math.min(1, dt / 2);
@@ -563,17 +569,30 @@ export class App {
   }
 
   /** What the first-run guide reads to know a step is done. */
+  /**
+   * The most rice a toss had in the air after any step since the guide last looked: the guide
+   * looks a few times a second, and a slow frame can step a whole short flight between two
+   * looks.
+   */
+  private noteTossed(): void {
+    if (!this.guide.open) return;
+    const t = pouredAndTossed(this.primary.sim, this.module.ingredientPresets).tossedM3;
+    if (t > this.tossedPeakM3) this.tossedPeakM3 = t;
+  }
+
   private guideProbe(): GuideProbe {
     const sim = this.primary.sim;
     const q = this.driver.current().q;
     const poured = pouredAndTossed(sim, this.module.ingredientPresets);
     const v = sim.volumes();
     const tool = this.toolControl;
+    const tossedPeakM3 = this.tossedPeakM3;
+    this.tossedPeakM3 = 0;
     return {
       device: this.control.lastDevice,
       tiltDeg: (2 * Math.acos(Math.min(1, Math.abs(q[3]))) * 180) / Math.PI,
       ingredientM3: poured.ingredientM3,
-      airM3: poured.tossedM3,
+      airM3: Math.max(poured.tossedM3, tossedPeakM3),
       toolKind: tool.kind,
       toolHeightM: tool.offset[1],
       toolTracked: tool.absolute !== null,
