@@ -16,6 +16,7 @@ import { buildPan, buildPlate } from './containers';
 import type { BodyShape } from 'chahan';
 import { GrainInstances, hash01, kindStyles, type Bounds, type GrainTint, type KindStyle } from './grains';
 import { NearestGrid } from './nearest';
+import { panRim, PourDrawing } from './pour';
 import { browningStops, Ramp, TEMPERATURE_STOPS } from '../heat/colour';
 import { readHeat, type HeatState } from '../heat/report';
 
@@ -149,6 +150,8 @@ export class SimView {
   private readonly ff: GrainInstances;
   /** Airborne rice of a toss (issue 9): grains stacked in each flying column, one mass. */
   private readonly air: GrainInstances;
+  /** The spill drawn as a sheet over the spilling stretch of rim, never above the lip (pour.ts). */
+  readonly pour: PourDrawing;
   private readonly material: THREE.MeshStandardMaterial;
   readonly panMesh: THREE.Group;
   readonly plateMesh: THREE.Group;
@@ -175,6 +178,8 @@ export class SimView {
     this.ff = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'tumble', salt: 999, castShadow: opts.grainShadows, lowPoly: opts.lowPoly, kinds }, 1024);
     // The tossed heap flies as one sheet (issue 9): its clumps lie flat as they did in the pan
     // (tumbling clumps reach a grain below their centre and stuck through the pan's floor).
+    const panShape = sim.shape(Body.Pan);
+    this.pour = new PourDrawing(panRim(panShape.outlineXZ, panShape.wallHeightM, panShape.spacingM, sim.body(Body.Pan).latticeXZ));
     this.air = new GrainInstances(this.root, { nominalDiameter: sim.shape(Body.Pan).spacingM, orientation: 'rest', salt: 4242, castShadow: opts.grainShadows, lowPoly: opts.lowPoly, kinds }, 4096);
     this.update();
   }
@@ -271,8 +276,10 @@ export class SimView {
       rig.grains.update(f2.ep, f2.epCount, 'position', rig.spacing, rig.bounds, f2.epKinds, grainTint);
     }
     const airTint: GrainTint | null = heat ? { uniform: this.airTint, replace: this.heatView } : null;
+    const panHeights = this.sim.body(Body.Pan).height;
     const ff = this.sim.freeFall();
-    this.ff.update(ff.data, ff.count, 'index', 0, null, ff.kinds, airTint);
+    const drawnFf = this.pour.draw(ff.data, ff.count, this.rigs[Body.Pan]!.group, panHeights);
+    this.ff.update(drawnFf, ff.count, 'index', 0, null, ff.kinds, airTint);
     const air = this.sim.airborne();
     this.air.update(air.data, air.count, 'index', 0, null, air.kinds, airTint);
   }
@@ -291,7 +298,11 @@ export class SimView {
       r.bits.drawShare = grainShare;
       r.grains.setCastShadow(grainShadows);
     }
-    // Airborne rice is all drawn: few, and what a toss is about.
+    // Rice in the air is what a pour or a toss is about: drawn more than the rice at rest, but
+    // fewer too when frames are slow (a toss in software rendering drew every grain at 2 fps).
+    const airShare = Math.min(1, 1.5 * grainShare);
+    this.ff.drawShare = airShare;
+    this.air.drawShare = airShare;
     this.ff.setCastShadow(grainShadows);
   }
 
