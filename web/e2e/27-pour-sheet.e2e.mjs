@@ -5,7 +5,8 @@
  *   - leave over the stretch of rim the spill uses (their spread along the rim is at least that
  *     stretch's width: the rim points with rice on the side the spill leaves by),
  *   - are of varied size (a sheet of grains, not one particle's look repeated),
- * and when frames are slow (adaptive quality fed slow frame times) fewer of the model's
+ * where it lands on the plate it is drawn heaped (the model's landing columns, 15–40 cm tall
+ * for a second, were drawn as thin streaks standing on the plate), and when frames are slow (adaptive quality fed slow frame times) fewer of the model's
  * particles in the air are drawn.
  */
 import { assert, openApp, screenshot } from './util.mjs';
@@ -73,7 +74,7 @@ function measure() {
       const p = toPan(e[o + 12], e[o + 13], e[o + 14]);
       const size = Math.cbrt(Math.hypot(e[o], e[o + 1], e[o + 2]) * Math.hypot(e[o + 4], e[o + 5], e[o + 6]) * Math.hypot(e[o + 8], e[o + 9], e[o + 10]));
       count++;
-      sizes.push(size);
+      if (size > 1e-4) sizes.push(size); // the model's last slivers of a carry have no size
       worst = Math.max(worst, p[1] - lip);
       if (p[1] > lip + 0.001) above++;
       const r = Math.hypot(p[0], p[2]);
@@ -84,9 +85,16 @@ function measure() {
       }
     }
   }
+  // Where it lands: the plate's drawn rice mesh (plate frame) against the model's heights there.
+  const plateGeom = view.rigs[1].field.mesh.geometry.getAttribute('position');
+  let plateDrawnM = 0;
+  for (let i = 0; i < plateGeom.count; i++) plateDrawnM = Math.max(plateDrawnM, plateGeom.getY(i));
+  const plate = sim.body(1);
+  let plateModelM = 0;
+  for (let i = 0; i < plate.count; i++) plateModelM = Math.max(plateModelM, plate.height[i]);
   const mean = sizes.reduce((s, x) => s + x, 0) / Math.max(1, sizes.length);
   const sd = Math.sqrt(sizes.reduce((s, x) => s + (x - mean) ** 2, 0) / Math.max(1, sizes.length));
-  return { model: ff.count, airModel: sim.airborne().count, drawn: count, airDrawn: view.air.count, above, worstAboveMm: worst * 1000, spreadM: dMax >= dMin ? (dMax - dMin) * R : 0, stretchM, sizeCv: mean > 0 ? sd / mean : 0, level: a.quality.level };
+  return { model: ff.count, airModel: sim.airborne().count, drawn: count, airDrawn: view.air.count, above, worstAboveMm: worst * 1000, spreadM: dMax >= dMin ? (dMax - dMin) * R : 0, stretchM, sizeCv: mean > 0 ? sd / mean : 0, level: a.quality.level, plateDrawnM, plateModelM, plateM3: sim.volumes().plate };
 }
 
 /** Holds → until the model has rice falling, lets go (the pan stays tilted), then samples frames. */
@@ -102,6 +110,9 @@ async function pour(page, frames) {
   return samples.filter((s) => s.model >= 6 && s.stretchM > 0);
 }
 
+/** Sizes vary (judged on a dozen grains or more). */
+const sizesOk = (s) => s.drawn < 12 || s.sizeCv >= 0.15;
+
 async function refill(page) {
   await page.keyboard.press('Backspace');
   await page.waitForFunction(() => {
@@ -112,15 +123,17 @@ async function refill(page) {
 
 export async function run(ctx) {
   const { page, errors } = await openApp(ctx);
-  const poured = await pour(page, 4);
+  const poured = await pour(page, 8);
   const shot = await screenshot(page, 'e2e-pour-sheet.png');
-  const show = (s) => `model ${s.model}, drawn ${s.drawn}, above lip ${s.above} (worst ${s.worstAboveMm.toFixed(1)} mm), spread ${(s.spreadM * 100).toFixed(1)} cm vs stretch ${(s.stretchM * 100).toFixed(1)} cm, size CV ${s.sizeCv.toFixed(2)}`;
+  const show = (s) => `model ${s.model}, drawn ${s.drawn}, above lip ${s.above} (worst ${s.worstAboveMm.toFixed(1)} mm), spread ${(s.spreadM * 100).toFixed(1)} cm vs stretch ${(s.stretchM * 100).toFixed(1)} cm, size CV ${s.sizeCv.toFixed(2)}, plate ${(s.plateM3 * 1e6).toFixed(0)} mL drawn ${(s.plateDrawnM * 100).toFixed(1)} cm high (model's tallest point ${(s.plateModelM * 100).toFixed(1)} cm)`;
   const note = poured.map(show).join('; ');
   assert(poured.length >= 1, `the pour was sampled while rice fell (${note})`);
   for (const s of poured) {
     assert(s.above === 0, `no drawn falling grain above the lip (${note})`);
     assert(s.spreadM >= 0.8 * s.stretchM, `the drawn stream spreads along the spilling stretch of rim (${note})`);
-    assert(s.sizeCv >= 0.15, `the falling grains vary in size (${note})`);
+    assert(sizesOk(s), `the falling grains vary in size (${note})`);
+    // The stream lands as a heap, not as columns standing taller than the pan's lip.
+    assert(s.plateM3 > 400e-6 || s.plateDrawnM <= 0.064, `the rice landing on the plate is drawn heaped, not as tall columns (${note})`);
   }
 
   // Slow frames: from a middle rung, adaptive quality fed slow frame times steps down to its

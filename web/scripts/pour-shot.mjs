@@ -3,7 +3,7 @@
  * Dev tool: a screenshot of a pour (issue 22, item 10). Holds → until `--min=N` of the model's
  * particles are falling, lets go, waits `--frames=F` frames and takes the screenshot, seen from
  * the side (`--cam=x,y,z,tx,ty,tz`, sim frame, m). Prints the pan's and plate's positions.
- *   node scripts/pour-shot.mjs [query] [out.png] [--min=20] [--frames=2] [--cam=…]
+ *   node scripts/pour-shot.mjs [query] [out.png] [--min=20] [--frames=2] [--cam=…] [--freeze]
  */
 import { mkdirSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
@@ -32,6 +32,8 @@ try {
   await page.keyboard.down('ArrowRight');
   await page.waitForFunction((m) => window.__chahan.primary.sim.freeFall().count >= m, min, { timeout: 150000, polling: 'raf' });
   await page.keyboard.up('ArrowRight');
+  // --freeze: the model stops stepping here (the drawing goes on), so the shot shows this moment.
+  if (process.argv.includes('--freeze')) await page.evaluate(() => (window.__chahan.primary.sim.step = () => {}));
   for (let k = 0; k < frames; k++) await page.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
   await page.screenshot({ path: out, timeout: 180000 });
   console.log(await page.evaluate(() => `falling: ${window.__chahan.primary.sim.freeFall().count}, level ${window.__chahan.quality.level}`));

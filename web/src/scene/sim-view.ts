@@ -17,6 +17,7 @@ import type { BodyShape } from 'chahan';
 import { GrainInstances, hash01, kindStyles, type Bounds, type GrainTint, type KindStyle } from './grains';
 import { NearestGrid } from './nearest';
 import { panRim, PourDrawing } from './pour';
+import { LandingRelax } from './landing';
 import { browningStops, Ramp, TEMPERATURE_STOPS } from '../heat/colour';
 import { readHeat, type HeatState } from '../heat/report';
 
@@ -52,6 +53,8 @@ class BodyRig {
   share: Float64Array = new Float64Array(0);
   /** Ingredient pieces on the rice's surface, drawn from the shares per point (surfaceBits). */
   readonly bits: GrainInstances;
+  /** The plate's and counter's drawn mesh: where a pour lands, heaped at a slope (landing.ts). */
+  readonly landing = new LandingRelax();
   private bitData = new Float32Array(0);
   private bitKinds = new Uint8Array(0);
   private readonly kindShares: Float64Array[] = [];
@@ -267,7 +270,9 @@ export class SimView {
       const frame = this.sim.body(b);
       rig.setPose(frame.pose);
       const rgb = heat ? this.cookingColours(b, rig, frame, heat) : null;
-      rig.field.update(frame, tint, rgb);
+      // Where a pour lands (plate, counter): the model's landing columns drawn heaped (landing.ts).
+      const drawn = b === Body.Pan ? frame : { ...frame, meshHeight: rig.landing.relax(frame.meshHeight, frame.latticeXZ, frame.triangles) };
+      rig.field.update(drawn, tint, rgb);
       // The heat view draws everything by its temperature: no ingredient pieces in their own colours.
       rig.surfaceBits(this.sim, b, frame, heat && this.heatView ? [] : present);
       const grainTint: GrainTint | null = rgb && rig.grid ? { grid: rig.grid, rgb, replace: this.heatView } : null;
