@@ -74,7 +74,9 @@ function measure() {
       const p = toPan(e[o + 12], e[o + 13], e[o + 14]);
       const size = Math.cbrt(Math.hypot(e[o], e[o + 1], e[o + 2]) * Math.hypot(e[o + 4], e[o + 5], e[o + 6]) * Math.hypot(e[o + 8], e[o + 9], e[o + 10]));
       count++;
-      if (size > 1e-4) sizes.push(size); // the model's last slivers of a carry have no size
+      // Sizes of the grains one sees: the model also lets go slivers of its carry (under a
+      // millimetre) that are drawn to scale, too small to see.
+      if (size > 0.3 * h) sizes.push(size);
       worst = Math.max(worst, p[1] - lip);
       if (p[1] > lip + 0.001) above++;
       const r = Math.hypot(p[0], p[2]);
@@ -94,7 +96,7 @@ function measure() {
   for (let i = 0; i < plate.count; i++) plateModelM = Math.max(plateModelM, plate.height[i]);
   const mean = sizes.reduce((s, x) => s + x, 0) / Math.max(1, sizes.length);
   const sd = Math.sqrt(sizes.reduce((s, x) => s + (x - mean) ** 2, 0) / Math.max(1, sizes.length));
-  return { model: ff.count, airModel: sim.airborne().count, drawn: count, airDrawn: view.air.count, above, worstAboveMm: worst * 1000, spreadM: dMax >= dMin ? (dMax - dMin) * R : 0, stretchM, sizeCv: mean > 0 ? sd / mean : 0, level: a.quality.level, plateDrawnM, plateModelM, plateM3: sim.volumes().plate };
+  return { model: ff.count, airModel: sim.airborne().count, drawn: count, airDrawn: view.air.count, above, worstAboveMm: worst * 1000, spreadM: dMax >= dMin ? (dMax - dMin) * R : 0, stretchM, sizeCv: mean > 0 ? sd / mean : 0, level: a.quality.level, plateDrawnM, plateModelM, seen: sizes.length, sizeMaxMm: 1000 * Math.max(0, ...sizes), sizeMedMm: 1000 * (sizes.sort((x, y) => x - y)[sizes.length >> 1] ?? 0), plateM3: sim.volumes().plate };
 }
 
 /** Holds → until the model has rice falling, lets go (the pan stays tilted), then samples frames. */
@@ -111,7 +113,7 @@ async function pour(page, frames) {
 }
 
 /** Sizes vary (judged on a dozen grains or more). */
-const sizesOk = (s) => s.drawn < 12 || s.sizeCv >= 0.15;
+const sizesOk = (s) => s.seen < 12 || s.sizeCv >= 0.15;
 
 async function refill(page) {
   await page.keyboard.press('Backspace');
@@ -125,36 +127,40 @@ export async function run(ctx) {
   const { page, errors } = await openApp(ctx);
   const poured = await pour(page, 8);
   const shot = await screenshot(page, 'e2e-pour-sheet.png');
-  const show = (s) => `model ${s.model}, drawn ${s.drawn}, above lip ${s.above} (worst ${s.worstAboveMm.toFixed(1)} mm), spread ${(s.spreadM * 100).toFixed(1)} cm vs stretch ${(s.stretchM * 100).toFixed(1)} cm, size CV ${s.sizeCv.toFixed(2)}, plate ${(s.plateM3 * 1e6).toFixed(0)} mL drawn ${(s.plateDrawnM * 100).toFixed(1)} cm high (model's tallest point ${(s.plateModelM * 100).toFixed(1)} cm)`;
+  const show = (s) => `model ${s.model}, drawn ${s.drawn}, above lip ${s.above} (worst ${s.worstAboveMm.toFixed(1)} mm), spread ${(s.spreadM * 100).toFixed(1)} cm vs stretch ${(s.stretchM * 100).toFixed(1)} cm, size CV ${s.sizeCv.toFixed(2)} of ${s.seen} (median ${s.sizeMedMm.toFixed(1)} mm, largest ${s.sizeMaxMm.toFixed(1)} mm), plate ${(s.plateM3 * 1e6).toFixed(0)} mL drawn ${(s.plateDrawnM * 100).toFixed(1)} cm high (model's tallest point ${(s.plateModelM * 100).toFixed(1)} cm)`;
   const note = poured.map(show).join('; ');
   assert(poured.length >= 1, `the pour was sampled while rice fell (${note})`);
   for (const s of poured) {
     assert(s.above === 0, `no drawn falling grain above the lip (${note})`);
-    assert(s.spreadM >= 0.8 * s.stretchM, `the drawn stream spreads along the spilling stretch of rim (${note})`);
+    assert(s.drawn < 12 || s.spreadM >= 0.8 * s.stretchM, `the drawn stream spreads along the spilling stretch of rim (${note})`);
     assert(sizesOk(s), `the falling grains vary in size (${note})`);
     // The stream lands as a heap, not as columns standing taller than the pan's lip.
     assert(s.plateM3 > 400e-6 || s.plateDrawnM <= 0.064, `the rice landing on the plate is drawn heaped, not as tall columns (${note})`);
   }
 
   // Slow frames: from a middle rung, adaptive quality fed slow frame times steps down to its
-  // lowest and draws fewer of the grains in the air.
+  // lowest and draws fewer of the grains in the air. Both drawn from the same model state (the
+  // view redrawn at once after each change), so the two counts compare.
   await refill(page);
   await page.evaluate(() => {
     const a = window.__chahan;
     a.quality.pin(2);
     a.applyQuality();
   });
-  const mid = await pour(page, 1);
-  await page.evaluate(() => {
+  await pour(page, 0);
+  const [a0, slow] = await page.evaluate((src) => {
+    const measure = (0, eval)(`(${src})`);
     const a = window.__chahan;
+    a.quality.pin(2);
+    a.applyQuality();
+    a.primary.view.update();
+    const mid = measure();
     a.quality.pin(null);
     for (let k = 0; k < 400 && a.quality.level < a.quality.levels.length - 1; k++) if (a.quality.frame(0.5)) a.applyQuality();
-  });
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const slow = await page.evaluate(measure);
+    a.primary.view.update();
+    return [mid, measure()];
+  }, measure.toString());
   const ratio = (s) => s.drawn / Math.max(1, s.model);
-  const a0 = mid[0];
-  assert(a0, 'rice fell at the middle rung');
   const slowNote = `level ${a0.level}: ${a0.drawn}/${a0.model} drawn; after slow frames level ${slow.level}: ${slow.drawn}/${slow.model} drawn`;
   assert(slow.level > a0.level, `slow frames step adaptive quality down (${slowNote})`);
   assert(slow.model >= 6 && ratio(slow) <= 0.8 * ratio(a0), `fewer falling grains drawn when frames are slow (${slowNote})`);

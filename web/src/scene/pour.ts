@@ -16,8 +16,9 @@
  *     model's parabola, started at another point of the rim;
  *   - its centre is never drawn above the lip (a quarter of its size below it at most), and while it is level with the lip it sits just
  *     outside the wall (not in it);
- *   - its size varies by a fixed hash (0.65–1.35 × the model's diameter): grains and clumps of
- *     different sizes, not one look repeated.
+ *   - its size varies by a fixed hash (0.65–1.35 × the model's diameter, or for the carry's
+ *     slivers under a millimetre, of 0.4 spacing): grains and clumps of different sizes, not one
+ *     look repeated.
  */
 import * as THREE from 'three';
 import { hash01 } from './grains';
@@ -26,6 +27,8 @@ import { hash01 } from './grains';
 const MAX_HALF_ANGLE = Math.PI / 3;
 /** A rim point belongs to the stretch when its rice is at least this share of the highest there. */
 const STRETCH_SHARE = 0.5;
+/** The smallest falling particle drawn, in lattice spacings (a grain of rice on the thesis's lattices). */
+const MIN_GRAIN_SHARE = 0.4;
 /** Rice below this height does not count at the rim, m. */
 const MIN_RICE_M = 0.0005;
 
@@ -133,7 +136,9 @@ export class PourDrawing {
       let lz = v[2]! * x + v[6]! * y + v[10]! * z + v[14]!;
       const r = Math.hypot(lx, lz);
       if (r < R - 1.5 * h) continue; // an ingredient poured in from above: drawn where it is
-      const dd = d * (0.65 + 0.7 * hash01(i, 5531));
+      // The model also lets go slivers of its carry (under a millimetre): each is drawn as at
+      // least one grain's worth (MIN_GRAIN_SHARE of a particle), or the stream would be dust.
+      const dd = Math.max(d, MIN_GRAIN_SHARE * h) * (0.65 + 0.7 * hash01(i, 5531));
       // Moved along the rim: from its exit point to its point of the stretch (a chord).
       const a0 = Math.atan2(lz, lx);
       const a1 = phi + lo + hash01(i, 7127) * (hi - lo);
