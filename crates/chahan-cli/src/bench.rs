@@ -20,6 +20,7 @@ use crate::plot;
 #[path = "../../chahan/benches/common/workload.rs"]
 mod workload;
 
+mod still_pan;
 mod toss_window;
 
 use workload::{Size, Window};
@@ -154,6 +155,10 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
             .collect()
     };
 
+    // A still pan (issue 20, item 3): a simulated hour at rest per size, O(1) per step.
+    log("bench: a still pan (an hour at rest per lattice) ...");
+    let still = still_pan::rows(if quick { &[10, 26] } else { &STILL_PAN_RINGS }, quick);
+
     // The largest square lattice under 2 ms per step at 90 Hz.
     let budget = if no_budget {
         None
@@ -184,6 +189,7 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
         println!("{}", tool_json(&tools));
         println!("{}", ingredient_json(&ingredients));
         println!("{}", toss_window::to_json(&toss_rows));
+        println!("{}", still_pan::to_json(&still));
         if let Some(b) = &budget {
             println!("{}", budget_json(b, &wasm));
         }
@@ -203,12 +209,16 @@ pub fn command(a: BenchArgs) -> Result<(), CliError> {
         print_tool_table(&tools);
         print_ingredient_table(&ingredients);
         toss_window::print(&toss_rows);
+        still_pan::print(&still);
         if let Some(p) = &plot_path {
             println!("plot: {}", p.display());
         }
     }
     Ok(())
 }
+
+/// The still pan's lattices: 331 to 50 311 points (1 + 3 r (r + 1)).
+const STILL_PAN_RINGS: [u32; 4] = [10, 26, 60, 129];
 
 fn approx_points(s: Size) -> f64 {
     match s {

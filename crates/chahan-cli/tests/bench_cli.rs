@@ -103,6 +103,19 @@ fn bench_quick_json_prints_one_finite_positive_object_per_size() {
             assert!(row["steps"].as_u64().expect("steps") > 100);
         }
     }
+    // The still pan: timed on each size, and asleep through every timed step (else the row
+    // would time an awake pan and say nothing about sleeping).
+    let still = objects
+        .iter()
+        .find(|o| o["kind"] == "still_pan")
+        .unwrap_or_else(|| panic!("no `still_pan` object in {stdout}"));
+    let rows = still["rows"].as_array().expect("rows");
+    assert!(rows.len() >= 2, "at least two lattice sizes: {still}");
+    for row in rows {
+        positive(row, "mean_step_us");
+        positive(row, "max_step_us");
+        assert_eq!(row["asleep"], true, "the still pan stayed asleep: {row}");
+    }
 }
 
 #[test]

@@ -385,9 +385,17 @@ impl Simulation {
         let stages = self.config.model.stages();
         let toss = stages.toss.then(|| self.toss_stage(dt_s, pose));
         self.lap(Stage::Toss);
-        self.pan
-            .previous_height_m
-            .copy_from_slice(&self.pan.height_m);
+        // Asleep, the heights are still those the pan fell asleep with, which equalled the
+        // previous ones (`fall_asleep`; whatever changes them wakes it), unless this step's
+        // toss lifted or landed rice: then there is nothing to copy, and a still pan's step
+        // stays O(1).
+        let heights_as_before = self.asleep.is_some()
+            && toss.is_none_or(|t| t.took_off_m3 == 0.0 && t.landed_m3 == 0.0);
+        if !heights_as_before {
+            self.pan
+                .previous_height_m
+                .copy_from_slice(&self.pan.height_m);
+        }
         self.stats = StepStats::default();
         if let Some(t) = toss {
             self.stats.took_off_m3 = t.took_off_m3;

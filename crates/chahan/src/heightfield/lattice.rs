@@ -107,6 +107,9 @@ pub struct Lattice {
     pub neighbours: Vec<u32>,
     /// Triangles over the points, for drawing the mesh (counter-clockwise seen from +y).
     pub triangles: Vec<[u32; 3]>,
+    /// The points' bounding box `[x_min, x_max, z_min, z_max]`, m: bounds a function linear in
+    /// (x, z) over every point at once (a still floor's pressing force, `toss/takeoff.rs`).
+    pub bounds_m: [f64; 4],
     grid: PointGrid,
 }
 
@@ -166,7 +169,17 @@ impl Lattice {
             neighbours.extend_from_slice(&adj);
             neighbour_start.push(neighbours.len() as u32);
         }
+        let bounds_m = x.iter().zip(&z).fold(
+            [
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |[x0, x1, z0, z1], (&x, &z)| [x0.min(x), x1.max(x), z0.min(z), z1.max(z)],
+        );
         Lattice {
+            bounds_m,
             x,
             z,
             cell_area_m2,

@@ -168,12 +168,28 @@ pub struct FloorSample {
     pub velocity_m_s: [Vec3; 3],
 }
 
+/// Relative margin of [`FloorSample::presses_all_of`] over the rounding of `press_at`'s two
+/// products and two sums (a few ulp, 1e-16 relative each).
+const PRESS_ROUNDING_MARGIN: f64 = 1e-12;
+
 impl FloorSample {
     /// Pressing force at pan-local floor point (x, z), m/s²; > 0 while the floor holds the rice.
     #[inline]
     pub fn press_at(&self, x: f64, z: f64) -> f64 {
         let p = self.press_m_s2;
         p[0] + p[1] * x + p[2] * z
+    }
+    /// Whether the floor presses at every point of the box `[x_min, x_max, z_min, z_max]` (m):
+    /// `P` is linear in (x, z), so its least value over the box is at a corner. With a margin
+    /// over the rounding of [`FloorSample::press_at`], so that `true` means every point's
+    /// `press_at` is > 0 in floating point too.
+    pub fn presses_all_of(&self, bounds_m: [f64; 4]) -> bool {
+        let [p0, px, pz] = self.press_m_s2;
+        let [x0, x1, z0, z1] = bounds_m;
+        let least = p0 + (px * x0).min(px * x1) + (pz * z0).min(pz * z1);
+        let scale =
+            p0.abs() + (px * x0).abs().max((px * x1).abs()) + (pz * z0).abs().max((pz * z1).abs());
+        least > PRESS_ROUNDING_MARGIN * scale
     }
     /// World velocity of the floor at pan-local floor point (x, z), m/s.
     #[inline]

@@ -199,7 +199,13 @@ impl Airborne {
         let upside_down = pose1.orientation.rotate(Vec3::Y).y <= 0.0;
         let unit = pan.lattice.cell_area_m2 * pan.lattice.spacing_m;
         // A column above the highest rice cannot land this step: no lattice look-up for it.
-        let mut top = pan.height_m.iter().copied().fold(0.0, f64::max);
+        // (With nothing in the air, not even the scan for the highest: a still pan's step is
+        // O(1).)
+        let mut top = if self.columns.is_empty() {
+            0.0
+        } else {
+            pan.height_m.iter().copied().fold(0.0, f64::max)
+        };
         let mut i = 0;
         while i < self.columns.len() {
             let c = self.columns[i];

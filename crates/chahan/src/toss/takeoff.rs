@@ -39,6 +39,10 @@ pub fn take_off(
     before: Option<&FloorSample>,
     airborne: &mut Airborne,
 ) -> TakeOff {
+    // A floor that presses everywhere (a pan held still, a slow tilt) lifts nothing: O(1).
+    if now.presses_all_of(pan.lattice.bounds_m) {
+        return TakeOff::default();
+    }
     let area = pan.lattice.cell_area_m2;
     let normal = now.pose.orientation.rotate(Vec3::Y);
     let spin = floor_spin_rad_s(now);
