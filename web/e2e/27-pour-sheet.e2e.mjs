@@ -113,8 +113,12 @@ async function pour(page, frames) {
   return samples.filter((s) => s.model >= 6 && s.stretchM > 0);
 }
 
-/** Sizes vary (judged on a dozen grains or more). */
-const sizesOk = (s) => s.seen < 12 || s.sizeCv >= 0.15;
+/**
+ * Sizes vary (judged on a dozen grains or more): drawn at 0.65–1.35 × their size, grains of one
+ * model size have a CV of 0.20 in expectation, but a dozen grains give it ±0.04 (a CI run in
+ * Firefox saw 0.14 of 14); one size for all, as before, gave 0.06.
+ */
+const sizesOk = (s) => s.seen < 12 || s.sizeCv >= 0.1;
 
 async function refill(page) {
   await page.keyboard.press('Backspace');
