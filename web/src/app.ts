@@ -12,7 +12,7 @@
  */
 import type GUI from 'lil-gui';
 import type * as THREE from 'three';
-import { Body, type ChahanModule } from './wasm/chahan';
+import { Body, HeatField, type ChahanModule } from './wasm/chahan';
 import { FixedStepper, MAX_SUBSTEPS, SIM_DT, STEP_BUDGET_MS } from './sim/stepper';
 import { PanControl, PAN_REST_POSITION } from './input/pan-control';
 import { PanDriver } from './input/pan-driver';
@@ -47,7 +47,7 @@ import { Sizzle } from './app/sizzle';
 import { Steam } from './scene/steam';
 import { FriedRicePanel } from './study/fried-rice-panel';
 import { LESSON_POURS, type FriedRiceSnapshot, type LessonPour, browningHistogram } from './study/fried-rice';
-import { BROWNING_FIELD, TEMPERATURE_RAMP } from './scene/sim-view';
+import { TEMPERATURE_RAMP } from './scene/sim-view';
 import { readHeat } from './heat/report';
 import { Layout } from './app/layout';
 import { ToolAim } from './app/tool-aim';
@@ -407,8 +407,9 @@ export class App {
   plateBrowning(): number[] {
     const sim = this.primary.sim;
     const heat = readHeat(sim.heatReport());
-    if (!heat || sim.fieldCount() <= BROWNING_FIELD) return [];
-    const content = sim.fieldContent(Body.Plate, BROWNING_FIELD);
+    const browning = sim.heatField(HeatField.Browning);
+    if (!heat || browning < 0) return [];
+    const content = sim.fieldContent(Body.Plate, browning);
     const height = sim.body(Body.Plate).height;
     return browningHistogram(content, height, heat.goldenIndex, heat.burntIndex);
   }

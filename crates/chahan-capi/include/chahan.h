@@ -130,13 +130,16 @@ const uint8_t *chahan_sim_ep_kinds(const ChahanSim *sim, uint32_t body);
  *  11 water evaporated kg, 12 evaporating kg/s, 13 stored J, 14 burner in J, 15 to room J,
  *  16 with the vapour J, 17 energy closure (relative), 18 golden index, 19 burnt index.
  * surface_temperature and surface_browning give each pan point's top layer (1 float per
- * point; NULL with heat off): the heat view and the rice's colour. */
+ * point; NULL with heat off): the heat view and the rice's colour. heat_field is the field
+ * (for field_content) carrying 0 energy, 1 water, 2 browning, 3 egg set or 4 contact age;
+ * -1 with heat off or for another number. */
 #define CHAHAN_HEAT_REPORT_LEN 20
 int32_t chahan_sim_enable_heat(ChahanSim *sim, double burner_w, double pan_temperature_c, double food_temperature_c, double room_temperature_c);
 int32_t chahan_sim_set_burner(ChahanSim *sim, double power_w);
 const double *chahan_sim_heat_report(ChahanSim *sim);
 const float *chahan_sim_surface_temperature(const ChahanSim *sim);
 const float *chahan_sim_surface_browning(const ChahanSim *sim);
+int32_t chahan_sim_heat_field(const ChahanSim *sim, uint32_t which);
 const uint8_t *chahan_sim_ff_kinds(const ChahanSim *sim);
 const uint8_t *chahan_sim_air_kinds(const ChahanSim *sim);
 uint32_t chahan_sim_triangle_count(const ChahanSim *sim, uint32_t body);

@@ -721,6 +721,27 @@ pub unsafe extern "C" fn chahan_sim_set_burner(sim: *mut Handle, power_w: f64) -
     let result = h.sim.set_burner(power_w);
     h.report(result)
 }
+/// The field carrying heat quantity `which` (0 energy, 1 water, 2 browning, 3 egg set,
+/// 4 contact age; for `chahan_sim_field_content`), or -1 with heat off or an unknown `which`:
+/// the fields' indices depend on what was registered before the heat, so callers ask.
+#[no_mangle]
+pub unsafe extern "C" fn chahan_sim_heat_field(sim: *const Handle, which: u32) -> i32 {
+    let Some(h) = handle(sim) else {
+        return E_NULL;
+    };
+    let Some(heat) = h.sim.heat() else {
+        return -1;
+    };
+    let f = &heat.fields;
+    match which {
+        0 => f.energy as i32,
+        1 => f.water as i32,
+        2 => f.browning as i32,
+        3 => f.egg_set as i32,
+        4 => f.contact_age as i32,
+        _ => -1,
+    }
+}
 /// The heat now (`Simulation::heat_report`), `HEAT_REPORT_LEN` doubles in chahan.h's order,
 /// valid until the next call; NULL with heat off or a null handle.
 #[no_mangle]
@@ -814,6 +835,27 @@ mod ingredient_abi_tests {
             assert!(t.iter().all(|&x| (5.0..200.0).contains(&x)), "{t:?}");
             let b = std::slice::from_raw_parts(chahan_sim_surface_browning(sim), n);
             assert!(b.iter().all(|&x| (0.0..0.5).contains(&x)));
+            chahan_sim_free(sim);
+        }
+    }
+
+    /// The heat fields' indices come from the model: after an ingredient registered first they
+    /// move up by one, and the browning field's content is the browning the view shows.
+    #[test]
+    fn heat_field_names_the_field_each_heat_quantity_rides_in() {
+        unsafe {
+            let sim = chahan_sim_new(0, 0, 10.0, 0, 1, 0.0008);
+            assert_eq!(chahan_sim_heat_field(sim, 2), -1, "heat off");
+            assert_eq!(chahan_sim_lay_ingredient(sim, 1, 4e-5, 0.0, 0.0, 0.05), OK);
+            assert_eq!(chahan_sim_enable_heat(sim, 3000.0, 200.0, 5.0, 20.0), OK);
+            let fields: Vec<i32> = (0..5).map(|w| chahan_sim_heat_field(sim, w)).collect();
+            assert_eq!(fields, [1, 2, 3, 4, 5], "after the egg's field 0");
+            assert_eq!(chahan_sim_heat_field(sim, 5), -1);
+            assert_eq!(chahan_sim_heat_field(std::ptr::null(), 2), E_NULL);
+            chahan_sim_free(sim);
+            let sim = chahan_sim_new(0, 0, 10.0, 0, 1, 0.0008);
+            assert_eq!(chahan_sim_enable_heat(sim, 3000.0, 200.0, 5.0, 20.0), OK);
+            assert_eq!(chahan_sim_heat_field(sim, 2), 2);
             chahan_sim_free(sim);
         }
     }

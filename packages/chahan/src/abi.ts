@@ -51,6 +51,10 @@ export type Param = (typeof Param)[keyof typeof Param];
 export const Body = { Pan: 0, Plate: 1, Counter: 2 } as const;
 export type Body = (typeof Body)[keyof typeof Body];
 
+/** The heat quantities `chahan_sim_heat_field` gives the field of. */
+export const HeatField = { Energy: 0, Water: 1, Browning: 2, EggSet: 3, ContactAge: 4 } as const;
+export type HeatField = (typeof HeatField)[keyof typeof HeatField];
+
 /** chahan_sim_ingredient_volume's body code for "everywhere" (pan, plate, counter, tool, air). */
 export const BODY_EVERYWHERE = 3;
 
@@ -129,6 +133,7 @@ export interface ChahanExports {
   chahan_sim_heat_report(sim: Ptr): Ptr;
   chahan_sim_surface_temperature(sim: Ptr): Ptr;
   chahan_sim_surface_browning(sim: Ptr): Ptr;
+  chahan_sim_heat_field(sim: Ptr, which: number): number;
   chahan_sim_write_scene(sim: Ptr, hz: number): number;
   chahan_sim_scene_json(sim: Ptr): Ptr;
   chahan_sim_scene_json_len(sim: Ptr): number;
@@ -289,6 +294,7 @@ export const REQUIRED_EXPORTS = [
   'chahan_sim_heat_report',
   'chahan_sim_surface_temperature',
   'chahan_sim_surface_browning',
+  'chahan_sim_heat_field',
   'chahan_sim_write_scene',
   'chahan_sim_scene_json',
   'chahan_sim_scene_json_len',

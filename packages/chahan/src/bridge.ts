@@ -13,6 +13,7 @@ import {
   type ChahanExports,
   CHAHAN_ABI_VERSION,
   Body,
+  type HeatField,
   Container,
   LatticeKind,
   Model,
@@ -29,7 +30,7 @@ import {
 } from './abi.js';
 import { newHeader, RECORDING_VERSION_TOOL, type Recording, type Sample } from './recording.js';
 
-export { Body, Container, LatticeKind, Model, Param } from './abi.js';
+export { Body, Container, HeatField, LatticeKind, Model, Param } from './abi.js';
 
 export type Vec3 = [number, number, number];
 export type Quat = [number, number, number, number];
@@ -753,6 +754,11 @@ export class ChahanSim {
     const ptr = this.e.chahan_sim_surface_browning(this.h()) >>> 0;
     if (ptr === 0) return null;
     return this.surfaceBView.get(this.e.memory, ptr, this.e.chahan_sim_lattice_len(this.h(), 0) >>> 0);
+  }
+
+  /** The field (for fieldContent) carrying heat quantity `which`, or -1 with heat off. */
+  heatField(which: HeatField): number {
+    return this.e.chahan_sim_heat_field(this.h(), which >>> 0);
   }
 
   /** Advances by dt seconds with the pan at `pose` (world) at the end of the step. */

@@ -11,7 +11,7 @@
  * GPU buffers; nothing here keeps a view across frames.
  */
 import * as THREE from 'three';
-import { Body, type ChahanSim } from 'chahan';
+import { Body, HeatField, type ChahanSim } from 'chahan';
 import { buildPan, buildPlate } from './containers';
 import type { BodyShape } from 'chahan';
 import { GrainInstances, hash01, kindStyles, type Bounds, type GrainTint, type KindStyle } from './grains';
@@ -20,13 +20,6 @@ import { panRim, PourDrawing } from './pour';
 import { browningStops, Ramp, TEMPERATURE_STOPS } from '../heat/colour';
 import { readHeat, type HeatState } from '../heat/report';
 
-/**
- * The heat fields' first index: the app (and a replay's scene) turns heat on before any
- * ingredient, so its five fields are 0..4 (energy, water, browning, egg set, contact age).
- * The model does not say it (see the report: a heat-field index call would make this exact).
- */
-export const HEAT_FIELD_BASE = 0;
-export const BROWNING_FIELD = HEAT_FIELD_BASE + 2;
 /** The heat view's scale, shared with its legend. */
 export const TEMPERATURE_RAMP = new Ramp(TEMPERATURE_STOPS);
 import type { BodyFrame } from 'chahan';
@@ -232,8 +225,10 @@ export class SimView {
       for (let i = 0; i < n; i++) TEMPERATURE_RAMP.write(heat.servedMeanC, out, 3 * i);
       return out;
     }
-    if (this.sim.fieldCount() <= BROWNING_FIELD) return null;
-    const content = this.sim.fieldContent(b, BROWNING_FIELD);
+    // The model says which field carries the browning (it depends on what was registered first).
+    const browning = this.sim.heatField(HeatField.Browning);
+    if (browning < 0) return null;
+    const content = this.sim.fieldContent(b, browning);
     const hgt = frame.height;
     for (let i = 0; i < n; i++) {
       const hi = hgt[i]!;
