@@ -4,9 +4,13 @@
 
 mod common;
 
+use chahan::internals::free_fall::{Bodies, FreeFall, Particle, Phase};
+use chahan::internals::heap::Heap;
+use chahan::internals::kinematics::Kinematics;
 use chahan::internals::shape::{self, ToolKind, ToolParams};
 use chahan::internals::spill_boundary;
-use chahan::{PanPose, Quat, SimConfig, Simulation, Vec3};
+use chahan::internals::tool::{Tool, ToolBodies};
+use chahan::{Container, Lattice, LatticeSpec, PanPose, Quat, SimConfig, Simulation, Vec3};
 use common::REST;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
@@ -253,6 +257,116 @@ fn pushed_rice_does_not_run_back_through_the_blade() {
     );
 }
 
+/// The bodies a tool held beside the pan meets: the pan, a plate, the counter and a pool of
+/// free-fall particles, with their poses; the tool's stages run in the simulation's order.
+struct BesideThePan {
+    pan: Heap,
+    pan_pose: PanPose,
+    plate: Heap,
+    plate_pose: PanPose,
+    counter: Heap,
+    counter_pose: PanPose,
+    pool: FreeFall,
+}
+
+impl BesideThePan {
+    fn new() -> Self {
+        let heap = |c: Container, spec: LatticeSpec| {
+            let l = Lattice::new(&c, spec).unwrap();
+            Heap::new(c, l)
+        };
+        BesideThePan {
+            pan: heap(Container::round_pan(), LatticeSpec::Ring { rings: 10 }),
+            pan_pose: level(),
+            plate: heap(
+                Container::regular_polygon(0.12, 32, 0.02),
+                LatticeSpec::Ring { rings: 8 },
+            ),
+            plate_pose: PanPose::new(Vec3::new(0.6, 0.012, 0.0), Quat::IDENTITY),
+            counter: heap(
+                Container::rectangle(1.6, 0.8, 0.0),
+                LatticeSpec::Square { spacing_m: 0.01 },
+            ),
+            counter_pose: PanPose::new(Vec3::ZERO, Quat::IDENTITY),
+            pool: FreeFall::default(),
+        }
+    }
+
+    fn bodies(&mut self) -> ToolBodies<'_> {
+        ToolBodies {
+            pan: &mut self.pan,
+            pan_pose: &self.pan_pose,
+            plate: &mut self.plate,
+            plate_pose: &self.plate_pose,
+            counter: &mut self.counter,
+            counter_pose: &self.counter_pose,
+            free_fall: &mut self.pool,
+        }
+    }
+
+    /// One step with the tool held at `at`: it enters, the pool flies, it finishes. Returns
+    /// what the tool caught, m³.
+    fn step(&mut self, tool: &mut Tool, at: PanPose, p: &chahan::Params, step: u64) -> f64 {
+        tool.requested = at;
+        tool.enter(DT, self.bodies(), p);
+        let caught = tool.stats.caught_m3;
+        let motion = *Kinematics::at_rest(self.pan_pose, p.gravity_m_s2).motion();
+        self.pool.advance(
+            DT,
+            p.gravity_m_s2,
+            &motion,
+            Bodies {
+                pan: &mut self.pan,
+                plate: &mut self.plate,
+                plate_pose: &self.plate_pose,
+                counter: &mut self.counter,
+                counter_pose: &self.counter_pose,
+                repose_angle_rad: p.repose_angle_rad,
+            },
+        );
+        tool.finish(DT, self.bodies(), p, true, 7, step);
+        caught
+    }
+}
+
+/// A 16 × 16 grid of still particles of `drop_m3` each, a centimetre apart, let go 10 cm above
+/// the top of a `kind` held level at `centre`; returns them and how many stand over the
+/// blade's top face (the bowl's rim), from the geometry.
+fn grid_over_the_tool(
+    kind: ToolKind,
+    tp: &ToolParams,
+    centre: Vec3,
+    pan_pose: PanPose,
+    drop_m3: f64,
+) -> (Vec<Particle>, usize) {
+    let mut grid = Vec::new();
+    let mut over = 0usize;
+    for i in 0..16 {
+        for k in 0..16 {
+            let (x, z) = (-0.0803 + 0.01 * i as f64, -0.0757 + 0.01 * k as f64);
+            let hit = match kind {
+                ToolKind::Spatula => {
+                    x.abs() < 0.5 * tp.blade_length_m && z.abs() < 0.5 * tp.blade_width_m
+                }
+                ToolKind::Ladle => x * x + z * z < tp.bowl_radius_m * tp.bowl_radius_m,
+            };
+            over += hit as usize;
+            let w = centre + Vec3::new(x, 0.10 + tp.bowl_depth_m, z);
+            grid.push(Particle {
+                position_m: w,
+                velocity_m_s: Vec3::ZERO,
+                volume_m3: drop_m3,
+                content: [0.0; chahan::MAX_FIELDS],
+                diameter_m: 0.005,
+                phase: Phase::Flight,
+                previous_local_m: pan_pose.to_local(w),
+                inside_pan: false,
+            });
+        }
+    }
+    (grid, over)
+}
+
 /// Rice falling onto a tool held beside the pan lands on it, not through it: a grid of
 /// free-fall particles let go 10 cm above a level blade (and a ladle) over the counter. Those
 /// whose vertical line meets the blade's 9 × 10 cm top face (the bowl's 9 cm rim) end on the
@@ -261,125 +375,22 @@ fn pushed_rice_does_not_run_back_through_the_blade() {
 /// pool's flight, finish).
 #[test]
 fn rice_falling_onto_the_tool_lands_on_it() {
-    use chahan::internals::free_fall::{Bodies, FreeFall, Particle, Phase};
-    use chahan::internals::heap::Heap;
-    use chahan::internals::kinematics::Kinematics;
-    use chahan::internals::tool::{Tool, ToolBodies};
-    use chahan::{Container, Lattice, LatticeSpec};
     let p = chahan::Params::default();
-    let heap = |c: Container, spec: LatticeSpec| {
-        let l = Lattice::new(&c, spec).unwrap();
-        Heap::new(c, l)
-    };
     let centre = Vec3::new(-0.5, 0.06, 0.0); // well clear of the pan (radius 0.16 m at x = 0)
+    let drop = 1e-7; // m³ a particle
     for kind in [ToolKind::Spatula, ToolKind::Ladle] {
         let tp = ToolParams::default();
-        let mut pan = heap(Container::round_pan(), LatticeSpec::Ring { rings: 10 });
-        let pan_pose = level();
-        let mut plate = heap(
-            Container::regular_polygon(0.12, 32, 0.02),
-            LatticeSpec::Ring { rings: 8 },
-        );
-        let plate_pose = PanPose::new(Vec3::new(0.6, 0.012, 0.0), Quat::IDENTITY);
-        let mut counter = heap(
-            Container::rectangle(1.6, 0.8, 0.0),
-            LatticeSpec::Square { spacing_m: 0.01 },
-        );
-        let counter_pose = PanPose::new(Vec3::ZERO, Quat::IDENTITY);
+        let mut scene = BesideThePan::new();
         let at = PanPose::new(centre, Quat::IDENTITY);
-        let mut tool = Tool::new(kind, tp.clone(), at, &p, pan_pose, plate_pose);
-        let motion = *Kinematics::at_rest(pan_pose, p.gravity_m_s2).motion();
-        let mut pool = FreeFall::default();
-        let drop = 1e-7; // m³ a particle
-        let mut over = 0usize;
-        for i in 0..16 {
-            for k in 0..16 {
-                let (x, z) = (-0.0803 + 0.01 * i as f64, -0.0757 + 0.01 * k as f64);
-                let hit = match kind {
-                    ToolKind::Spatula => {
-                        x.abs() < 0.5 * tp.blade_length_m && z.abs() < 0.5 * tp.blade_width_m
-                    }
-                    ToolKind::Ladle => x * x + z * z < tp.bowl_radius_m * tp.bowl_radius_m,
-                };
-                over += hit as usize;
-                let w = centre + Vec3::new(x, 0.10 + tp.bowl_depth_m, z);
-                pool.particles.push(Particle {
-                    position_m: w,
-                    velocity_m_s: Vec3::ZERO,
-                    volume_m3: drop,
-                    content: [0.0; chahan::MAX_FIELDS],
-                    diameter_m: 0.005,
-                    phase: Phase::Flight,
-                    previous_local_m: pan_pose.to_local(w),
-                    inside_pan: false,
-                });
-            }
-        }
+        let mut tool = Tool::new(kind, tp.clone(), at, &p, scene.pan_pose, scene.plate_pose);
+        let (grid, over) = grid_over_the_tool(kind, &tp, centre, scene.pan_pose, drop);
+        scene.pool.particles = grid;
         let total = 256.0 * drop;
-        let mut caught = 0.0;
-        for step in 0..120u64 {
-            let mut bodies = ToolBodies {
-                pan: &mut pan,
-                pan_pose: &pan_pose,
-                plate: &mut plate,
-                plate_pose: &plate_pose,
-                counter: &mut counter,
-                counter_pose: &counter_pose,
-                free_fall: &mut pool,
-            };
-            tool.requested = at;
-            tool.enter(DT, bodies, &p);
-            caught += tool.stats.caught_m3;
-            bodies = ToolBodies {
-                pan: &mut pan,
-                pan_pose: &pan_pose,
-                plate: &mut plate,
-                plate_pose: &plate_pose,
-                counter: &mut counter,
-                counter_pose: &counter_pose,
-                free_fall: &mut pool,
-            };
-            let ToolBodies {
-                pan: bp,
-                plate: bpl,
-                counter: bc,
-                free_fall: ff,
-                ..
-            } = bodies;
-            ff.advance(
-                DT,
-                p.gravity_m_s2,
-                &motion,
-                Bodies {
-                    pan: bp,
-                    plate: bpl,
-                    plate_pose: &plate_pose,
-                    counter: bc,
-                    counter_pose: &counter_pose,
-                    repose_angle_rad: p.repose_angle_rad,
-                },
-            );
-            tool.finish(
-                DT,
-                ToolBodies {
-                    pan: &mut pan,
-                    pan_pose: &pan_pose,
-                    plate: &mut plate,
-                    plate_pose: &plate_pose,
-                    counter: &mut counter,
-                    counter_pose: &counter_pose,
-                    free_fall: &mut pool,
-                },
-                &p,
-                true,
-                7,
-                step,
-            );
-        }
+        let caught: f64 = (0..120u64).map(|k| scene.step(&mut tool, at, &p, k)).sum();
         let on_tool = tool.volume_m3() + tool.air_m3();
-        let on_counter = counter.volume_m3();
+        let on_counter = scene.counter.volume_m3();
         assert!(
-            pool.particles.is_empty(),
+            scene.pool.particles.is_empty(),
             "{kind:?}: particles still falling"
         );
         assert!(

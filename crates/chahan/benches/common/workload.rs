@@ -342,11 +342,7 @@ pub fn relax(sim: &mut Simulation, max_sweeps: u32) -> u32 {
     );
     let mut poured = vec![0.0; lattice.len()];
     let stats = repose_collapse::collapse(
-        repose_collapse::Rice {
-            lattice,
-            height_m: &mut h,
-            fields: &mut Fields::default(),
-        },
+        repose_collapse::Rice::bare(lattice, &mut h, &mut Fields::default()),
         repose_collapse::Slope {
             force,
             repose_angle_rad: p.repose_angle_rad,

@@ -248,6 +248,17 @@ pub struct Rice<'a> {
     pub fields: &'a mut Fields,
 }
 
+impl<'a> Rice<'a> {
+    /// Heights on `lattice` with no fields riding on them (the tests' and the bench's bare rice).
+    pub fn bare(lattice: &'a Lattice, height_m: &'a mut [f64], fields: &'a mut Fields) -> Self {
+        Rice {
+            lattice,
+            height_m,
+            fields,
+        }
+    }
+}
+
 /// The slope limit a relaxation enforces: no segment steeper than `repose_angle_rad` to the
 /// plane normal to `force` (force per unit mass, pan frame, m/s²), to within `tolerance_m` of
 /// height.
@@ -945,11 +956,7 @@ mod tests {
         };
         let mut h = bank.clone();
         let (moved, _) = limit_pile(
-            Rice {
-                lattice: &l,
-                height_m: &mut h,
-                fields: &mut Fields::default(),
-            },
+            Rice::bare(&l, &mut h, &mut Fields::default()),
             at(30.0),
             pile,
             PileSweeps {
@@ -968,11 +975,7 @@ mod tests {
             let mut h = bank.clone();
             assert_eq!(
                 limit_pile(
-                    Rice {
-                        lattice: &l,
-                        height_m: &mut h,
-                        fields: &mut Fields::default()
-                    },
+                    Rice::bare(&l, &mut h, &mut Fields::default()),
                     force,
                     pile,
                     PileSweeps {
@@ -998,11 +1001,7 @@ mod tests {
         let tol = 1e-6;
         for _ in 0..200 {
             collapse(
-                Rice {
-                    lattice: &l,
-                    height_m: &mut h,
-                    fields: &mut Fields::default(),
-                },
+                Rice::bare(&l, &mut h, &mut Fields::default()),
                 Slope {
                     force: down,
                     repose_angle_rad: theta,
@@ -1044,11 +1043,7 @@ mod tests {
         let rate = p.flow_rate(1.0 / 120.0);
         let mut scratch = FlowScratch::default();
         let s = flow(
-            Rice {
-                lattice: &l,
-                height_m: &mut h,
-                fields: &mut Fields::default(),
-            },
+            Rice::bare(&l, &mut h, &mut Fields::default()),
             Slope {
                 force: down,
                 repose_angle_rad: theta,
@@ -1072,11 +1067,7 @@ mod tests {
         );
         for _ in 0..360 {
             flow(
-                Rice {
-                    lattice: &l,
-                    height_m: &mut h,
-                    fields: &mut Fields::default(),
-                },
+                Rice::bare(&l, &mut h, &mut Fields::default()),
                 Slope {
                     force: down,
                     repose_angle_rad: theta,
@@ -1124,11 +1115,7 @@ mod tests {
         let mut scratch = FlowScratch::default();
         for _ in 0..360 {
             flow(
-                Rice {
-                    lattice: &l,
-                    height_m: &mut h,
-                    fields: &mut Fields::default(),
-                },
+                Rice::bare(&l, &mut h, &mut Fields::default()),
                 Slope {
                     force: Vec3::new(0.0, -9.81, 0.0),
                     repose_angle_rad: 35f64.to_radians(),
@@ -1163,11 +1150,7 @@ mod tests {
             let force = Vec3::new(9.81 * t.sin(), -9.81 * t.cos(), 0.0);
             let mut h = vec![0.02; l.len()];
             let s = collapse(
-                Rice {
-                    lattice: &l,
-                    height_m: &mut h,
-                    fields: &mut Fields::default(),
-                },
+                Rice::bare(&l, &mut h, &mut Fields::default()),
                 Slope {
                     force,
                     repose_angle_rad: theta,

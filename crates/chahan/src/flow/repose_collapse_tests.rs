@@ -32,11 +32,7 @@ fn collapse_with_a_pile_limit_holds_the_pushed_bank_to_its_slope_and_keeps_the_v
     };
     let (theta, tol) = (35f64.to_radians(), 1e-7);
     let s = collapse(
-        Rice {
-            lattice: &l,
-            height_m: &mut h,
-            fields: &mut Fields::default(),
-        },
+        Rice::bare(&l, &mut h, &mut Fields::default()),
         Slope {
             force: DOWN,
             repose_angle_rad: theta,
@@ -86,11 +82,7 @@ fn collapse_pours_a_column_over_the_lips_around_it_down_to_the_angle_of_repose()
     assert!(neighbours.iter().any(|&(n, _)| n < col) && neighbours.iter().any(|&(n, _)| n > col));
     let nearest = neighbours.iter().map(|n| n.1).fold(f64::INFINITY, f64::min);
     collapse(
-        Rice {
-            lattice: &l,
-            height_m: &mut h,
-            fields: &mut Fields::default(),
-        },
+        Rice::bare(&l, &mut h, &mut Fields::default()),
         Slope {
             force: DOWN,
             repose_angle_rad: theta,
@@ -148,11 +140,7 @@ fn pile_limit_sends_rice_back_no_higher_than_the_tools_underside() {
 
     let mut free = bank.clone();
     limit_pile(
-        Rice {
-            lattice: &l,
-            height_m: &mut free,
-            fields: &mut Fields::default(),
-        },
+        Rice::bare(&l, &mut free, &mut Fields::default()),
         force,
         pile,
         PileSweeps {
@@ -168,11 +156,7 @@ fn pile_limit_sends_rice_back_no_higher_than_the_tools_underside() {
 
     let mut h = bank.clone();
     let (moved, _) = limit_pile(
-        Rice {
-            lattice: &l,
-            height_m: &mut h,
-            fields: &mut Fields::default(),
-        },
+        Rice::bare(&l, &mut h, &mut Fields::default()),
         force,
         pile,
         PileSweeps {

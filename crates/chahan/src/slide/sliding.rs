@@ -285,6 +285,34 @@ mod tests {
         Lattice::new(&Container::round_pan(), LatticeSpec::Ring { rings: 10 }).unwrap()
     }
 
+    /// One step of `s` on the group `h` (moments `g`) under `force` at the default parameters,
+    /// the plate-shaped surface at `plate_fraction`: the push it placed (None while the group
+    /// does not slide) and the step's statistics.
+    fn slide_step(
+        s: &mut Sliding,
+        l: &Lattice,
+        h: &[f64],
+        g: &GroupMoments,
+        force: Vec3,
+        plate_fraction: f64,
+    ) -> (Option<Push>, StepStats) {
+        let mut stats = StepStats::default();
+        let group = Group {
+            lattice: l,
+            height_m: h,
+            moments: g,
+        };
+        let push = s.surface(
+            group,
+            force,
+            DT,
+            &Params::default(),
+            plate_fraction,
+            &mut stats,
+        );
+        (push, stats)
+    }
+
     /// Per unit mass in the pan frame for a pan tilted by `deg` about z, lowering +x.
     fn tilted(deg: f64) -> Vec3 {
         let (s, c) = libm::sincos(deg.to_radians());
@@ -575,25 +603,12 @@ mod tests {
             let steps = 12;
             for n in 1..=steps {
                 let g = deformation_surface::moments(&l, &h);
-                let mut stats = StepStats::default();
+                let (pushed, stats) = slide_step(&mut s, &l, &h, &g, force, 0.0);
                 let Push {
                     surface,
                     added_m3: added,
                     ..
-                } = s
-                    .surface(
-                        Group {
-                            lattice: &l,
-                            height_m: &h,
-                            moments: &g,
-                        },
-                        force,
-                        DT,
-                        &p,
-                        0.0,
-                        &mut stats,
-                    )
-                    .expect("30° is past static friction");
+                } = pushed.expect("30° is past static friction");
                 let speed = n as f64 * DT * acc;
                 let at = format!("toward {toward}°, step {n}");
                 assert!(
@@ -667,37 +682,12 @@ mod tests {
         assert!(f64::tan(18f64.to_radians()) < p.mu_static);
         let mut s = Sliding::default();
         for _ in 0..10 {
-            let mut stats = StepStats::default();
-            let placed = s.surface(
-                Group {
-                    lattice: &l,
-                    height_m: &h,
-                    moments: &g,
-                },
-                tilted(18.0),
-                DT,
-                &p,
-                0.0,
-                &mut stats,
-            );
+            let (placed, stats) = slide_step(&mut s, &l, &h, &g, tilted(18.0), 0.0);
             assert!(placed.is_none() && s.is_still(), "{s:?}");
             assert_eq!(stats.slide_speed_m_s, 0.0);
         }
-        let mut stats = StepStats::default();
-        assert!(s
-            .surface(
-                Group {
-                    lattice: &l,
-                    height_m: &h,
-                    moments: &g
-                },
-                tilted(21.0),
-                DT,
-                &p,
-                0.0,
-                &mut stats
-            )
-            .is_some());
+        let (pushed, stats) = slide_step(&mut s, &l, &h, &g, tilted(21.0), 0.0);
+        assert!(pushed.is_some());
         let speed = DT * block_acceleration(21.0, p.mu_kinetic);
         assert!(close(stats.slide_speed_m_s, speed, 1e-12), "{stats:?}");
     }
@@ -714,22 +704,7 @@ mod tests {
         let h = mound(&l);
         let g = deformation_surface::moments(&l, &h);
         let p = Params::default();
-        let step = |s: &mut Sliding, force: Vec3| {
-            let mut stats = StepStats::default();
-            s.surface(
-                Group {
-                    lattice: &l,
-                    height_m: &h,
-                    moments: &g,
-                },
-                force,
-                DT,
-                &p,
-                0.0,
-                &mut stats,
-            )
-            .is_some()
-        };
+        let step = |s: &mut Sliding, force: Vec3| slide_step(s, &l, &h, &g, force, 0.0).0.is_some();
         let level = Vec3::new(0.0, -G, 0.0);
         let mut s = Sliding {
             velocity_m_s: [0.06, 0.08],
@@ -763,21 +738,8 @@ mod tests {
         assert!(!step(&mut s, force));
         assert_eq!(s.velocity_m_s, [0.0, 0.0]);
         assert!(!s.is_still(), "the slope still drives it: {s:?}");
-        let mut stats = StepStats::default();
-        assert!(s
-            .surface(
-                Group {
-                    lattice: &l,
-                    height_m: &h,
-                    moments: &g
-                },
-                force,
-                DT,
-                &p,
-                0.0,
-                &mut stats
-            )
-            .is_some());
+        let (pushed, stats) = slide_step(&mut s, &l, &h, &g, force, 0.0);
+        assert!(pushed.is_some());
         let speed = DT * block_acceleration(30.0, p.mu_kinetic);
         assert!(close(stats.slide_speed_m_s, speed, 1e-12), "{stats:?}");
     }
@@ -790,7 +752,6 @@ mod tests {
     #[test]
     fn plate_ahead_of_the_bump_stands_no_taller_than_one_grain() {
         let l = pan();
-        let p = Params::default();
         for (depth, speed, fraction, capped) in [(0.05, 2.0, 1.0, true), (0.02, 1.0, 0.25, false)] {
             let h = vec![depth; l.len()];
             let g = deformation_surface::moments(&l, &h);
@@ -799,21 +760,8 @@ mod tests {
                 sliding: true,
                 resting_under: None,
             };
-            let mut stats = StepStats::default();
-            let Push { surface, .. } = s
-                .surface(
-                    Group {
-                        lattice: &l,
-                        height_m: &h,
-                        moments: &g,
-                    },
-                    tilted(30.0),
-                    DT,
-                    &p,
-                    fraction,
-                    &mut stats,
-                )
-                .expect("slides");
+            let (pushed, _) = slide_step(&mut s, &l, &h, &g, tilted(30.0), fraction);
+            let Push { surface, .. } = pushed.expect("slides");
             let b = surface.height_m;
             // A point on the plate: past the half-ellipse, within the plate's reach.
             let along = surface.semi_major_m + 0.5 * surface.plate_reach_m;
@@ -850,20 +798,8 @@ mod tests {
             sliding: true,
             resting_under: None,
         };
-        let mut stats = StepStats::default();
-        s.surface(
-            Group {
-                lattice: &l,
-                height_m: &h,
-                moments: &g,
-            },
-            tilted(30.0),
-            DT,
-            &p,
-            0.0,
-            &mut stats,
-        )
-        .expect("slides");
+        let (pushed, stats) = slide_step(&mut s, &l, &h, &g, tilted(30.0), 0.0);
+        pushed.expect("slides");
         let unbraked = 1.0 + DT * block_acceleration(30.0, p.mu_kinetic);
         let kept = libm::hypot(s.velocity_m_s[0], s.velocity_m_s[1]);
         assert!(
