@@ -560,6 +560,51 @@ fn ladle(p: Vec3, turn: f64) -> PanPose {
     PanPose::new(REST + p, Quat::from_axis_angle(X, turn))
 }
 
+/// What a tool takes out of the pan is out of what the slide's volume correction keeps there
+/// (2.16, 2.17: the pan holds what it held, less what left it): a ladle scoops from a level
+/// pan and is lifted clear, then the pan tilts to 30° (past static friction, short of a
+/// spill) and the group slides. Over the slide the pan's rice stays what the scoop left, and
+/// the books (pan + tool + air + plate + counter) stay closed to 1e-9 at every step.
+#[test]
+fn rice_scooped_out_is_not_put_back_by_the_slide() {
+    let mut sim = sim_with(
+        ToolKind::Ladle,
+        Some(0.09),
+        ladle(Vec3::new(0.0, 0.09, 0.0), 0.0),
+    );
+    let lifted = |t: f64| {
+        let down = Vec3::new(0.0, 0.09 - 0.087 * common::smoothstep(t / 1.0), 0.0);
+        ladle(
+            down + Vec3::new(0.0, 0.12 * common::smoothstep((t - 1.2) / 1.0), 0.0),
+            0.0,
+        )
+    };
+    run(&mut sim, 2.5, lifted, |_, _| {});
+    let scooped = sim.volumes().tool_m3;
+    assert!(scooped > 60e-6, "only {scooped:e} m³ in the ladle");
+    let left = sim.pan().volume_m3();
+    let held = lifted(2.5);
+    let (mut slid_m, mut worst) = (0.0f64, 0.0f64);
+    for k in 1..=240 {
+        let tilt = 30f64.to_radians() * common::smoothstep(k as f64 / 120.0);
+        sim.set_tool_pose(held).unwrap();
+        sim.step(DT, PanPose::new(REST, Quat::from_axis_angle(Z, -tilt)))
+            .unwrap();
+        slid_m += sim.stats().centroid_shift_m.abs();
+        worst = worst.max(closure(&sim));
+        let pan = sim.pan().volume_m3();
+        assert!(
+            (pan / left - 1.0).abs() < 1e-9,
+            "step {k}: the pan holds {pan:e} m³, the scoop left {left:e}"
+        );
+    }
+    assert!(
+        slid_m > 0.01,
+        "the group slid only {slid_m} m: no volume correction ran"
+    );
+    assert!(worst < 1e-9, "closure {worst:e}");
+}
+
 #[test]
 fn ladle_turned_over_the_plate_leaves_a_dome() {
     let mut sim = sim_with(
