@@ -15,11 +15,8 @@
 import './style.css';
 import { ChahanModule } from 'chahan';
 import { showFatal } from './ui/messages';
-import { rendererName, webgl2Problem } from './scene/stage';
-import { isSoftwareRenderer, QUALITY_LEVELS } from './scene/quality';
-import { LATTICE_PRESETS } from './sim/presets';
-import { findModel } from 'chahan';
-import type { Settings } from './ui/gui';
+import { webgl2Problem } from './scene/stage';
+import { appOptionsFromUrl } from './app/options';
 import { loadCjkFont } from './ui/fonts';
 
 declare global {
@@ -63,38 +60,7 @@ async function boot(): Promise<void> {
   // Japanese line and the VR panel's canvas draw with it rather than in boxes.
   await Promise.race([loadCjkFont(), new Promise((r) => setTimeout(r, 1500))]);
   const { App } = await import('./app');
-  const camera = params.get('cam')?.split(',').map(Number);
-  // Bounded: a large cap would let one slow frame simulate (and cost) too much.
-  const substeps = Math.min(40, Math.max(1, Number(params.get('substeps')) || 0)) || undefined;
-  const initial: Partial<Settings> = {};
-  const lattice = params.get('lattice');
-  if (lattice && LATTICE_PRESETS.some((p) => p.key === lattice)) initial.lattice = lattice;
-  const model = params.get('model');
-  const modelEntry = model ? findModel({ name: model, label: model }) : undefined;
-  if (modelEntry) initial.model = modelEntry.label;
-  if (params.get('compare') === '1') initial.compare = true;
-  // No ?quality: a software rasteriser (no GPU) starts low (no MSAA, coarse grains, a low rung
-  // of adaptive quality); anything else starts high and adapts from there.
-  const q = params.get('quality');
-  const software = q === null && isSoftwareRenderer(rendererName());
-  const level = Number(params.get('level'));
-  const pinned = params.has('level') && Number.isInteger(level) && level >= 0 && level < QUALITY_LEVELS.length;
-  const app = new App(
-    module,
-    {
-      quality: q === 'low' || software ? 'low' : 'high',
-      qualityStart: pinned ? level : software ? 3 : undefined,
-      qualityPinned: pinned,
-      camera,
-      maxSubsteps: params.has('substeps') ? substeps : undefined,
-      stepBudgetMs: params.has('budget') ? Math.min(1000, Math.max(5, Number(params.get('budget')) || 40)) : undefined,
-      initial,
-      lesson: params.get('lesson') ?? undefined,
-      replay: params.get('replay') ?? undefined,
-      replaySpeed: params.has('speed') ? Math.min(5000, Math.max(0, Number(params.get('speed')) || 0)) : undefined,
-    },
-    document.getElementById('app')!,
-  );
+  const app = new App(module, appOptionsFromUrl(params), document.getElementById('app')!);
   window.__chahan = app;
   loading?.remove();
   document.body.dataset.ready = '1';

@@ -1,8 +1,10 @@
 /**
  * The HUD's buttons (VR, phone, Wii Remote, record, recordings, study, toss lesson), the study
- * panel's wiring, and the HUD's once-a-frame update (volumes, timing, what is replaying or recording). Buttons only call the
- * App; the App decides what a press means.
+ * panel's and the settings panel's wiring, and the HUD's once-a-frame update (volumes, timing,
+ * what is replaying or recording). Buttons and controls only call the App; the App decides what
+ * a press means.
  */
+import type GUI from 'lil-gui';
 import { Body, type Volumes } from '../wasm/chahan';
 import { PhoneInput } from '../input/phone';
 import { WiimoteInput } from '../input/wiimote';
@@ -11,7 +13,10 @@ import { SIM_DT } from '../sim/stepper';
 import { StudyPanel, type StudyMirror } from '../study/panel';
 import type { PlatingReport } from '../study/plating';
 import { latticePreset } from '../sim/presets';
-import type { Settings } from '../ui/gui';
+import { buildGui, type Settings } from '../ui/gui';
+import type { PourName } from '../input/keyboard';
+import type { AdaptiveQuality } from '../scene/quality';
+import type { HeatControl } from './heat-control';
 import { TossLessonPanel } from '../study/toss-lesson';
 import type { Hud } from '../ui/hud';
 import { attachRecordingSources } from '../ui/recording-sources';
@@ -70,6 +75,41 @@ export function buildButtons(app: HudHost): { vr: HTMLButtonElement; record: HTM
   const tossLesson = new TossLessonPanel(document.body);
   hud.addButton('Toss lesson', 'toss-lesson-button', () => tossLesson.toggle());
   return { vr, record, tossLesson };
+}
+
+/** What the settings panel's controls ask of the App. */
+export interface SettingsPanelHost {
+  readonly settings: Settings;
+  readonly control: PanControl;
+  readonly quality: AdaptiveQuality;
+  readonly heat: HeatControl;
+  rebuild(): void;
+  applyParams(): void;
+  resetRice(): void;
+  applyQuality(): void;
+  applyShadows(): void;
+  requestPour(name: PourName): void;
+  /** The "colour rice by egg share" view changed. */
+  retint(): void;
+}
+
+/** The settings panel (lil-gui): each control edits the settings and asks; the App applies. */
+export function buildSettingsPanel(app: SettingsPanelHost): GUI {
+  return buildGui(app.settings, {
+    rebuild: () => app.rebuild(),
+    params: () => app.applyParams(),
+    reset: () => app.resetRice(),
+    level: () => app.control.level(),
+    shadows: () => app.applyShadows(),
+    pour: (name) => app.requestPour(name),
+    tint: () => app.retint(),
+    heat: app.heat.panelHooks,
+    quality: () => {
+      const pin = app.settings.qualityPin ?? -1;
+      app.quality.pin(pin >= 0 ? pin : null);
+      app.applyQuality();
+    },
+  });
 }
 
 /** What the study panel asks of the App. */

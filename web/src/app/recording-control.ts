@@ -3,12 +3,11 @@
  * by Recording::to_jsonl in the scene the model says it runs (ChahanSim.sceneJson), and a replay
  * opens the file with the model's parser and asks it for each step's pose (app/stepping.ts).
  */
-import type GUI from 'lil-gui';
 import type { ChahanModule, ModelRecording, SceneIngredient } from '../wasm/chahan';
 import type { ToolKindCode } from '../input/tool-control';
 import type { PanDriver } from '../input/pan-driver';
 import { Recorder } from '../recording/recorder';
-import { settingsFromScene, type SceneSettings } from '../recording/scene';
+import { settingsFromScene } from '../recording/scene';
 import { LATTICE_PRESETS } from '../sim/presets';
 import { SIM_DT } from '../sim/stepper';
 import { download } from '../ui/dom';
@@ -16,6 +15,7 @@ import { toast } from '../ui/messages';
 import type { Settings } from '../ui/gui';
 import type { Stepping } from './stepping';
 import type { World } from './world';
+import type { WorldControl } from './world-control';
 
 /** What recording and replaying need of the App. */
 export interface RecordingHost {
@@ -24,19 +24,10 @@ export interface RecordingHost {
   readonly worlds: readonly World[];
   readonly stepping: Stepping;
   readonly driver: PanDriver;
-  readonly gui: GUI | null;
-  /** forReplay: the worlds a replay runs in (stepped on this thread: the recording's scene pours go through this module). */
-  rebuild(opts?: { forReplay?: boolean }): void;
+  /** The worlds' lifecycle: a replay runs in worlds built for its recording's scene (stepped on this thread), and the user's scene is kept to come back to. */
+  readonly world: WorldControl;
   applyParams(): void;
-  resetRice(): void;
-  /**
-   * The user's own scene settings while the world runs a recording's scene (during a replay and
-   * after it ends, until the next refill or rebuild); null when the world is the user's. rebuild()
-   * clears it: a scene built from the settings is the user's.
-   */
-  userScene: SceneSettings | null;
-  /** The user's scene settings now (a copy). */
-  currentUserScene(): SceneSettings;
+  refreshPanel(): void;
 }
 
 /** Starts recording, or stops and downloads the file; returns the button's new label. */
@@ -86,11 +77,12 @@ export function startReplay(app: RecordingHost, text: string, name: string): voi
   const { settings, notes } = settingsFromScene(rec.scene, LATTICE_PRESETS, 1 / SIM_DT);
   // The user's settings are put back when the replay ends (App.replayFinished), and a refill then
   // gives the user's scene: kept from before the first of replays that follow one another.
-  const user = app.userScene ?? app.currentUserScene();
+  const world = app.world;
+  const user = world.userScene ?? world.currentUserScene();
   Object.assign(app.settings, settings);
-  app.rebuild({ forReplay: true });
-  app.userScene = user;
-  app.gui?.controllersRecursive().forEach((c) => c.updateDisplay());
+  world.rebuild({ forReplay: true });
+  world.userScene = user;
+  app.refreshPanel();
   const first = rec.poseAt(0);
   const tool: ToolKindCode = rec.toolKind;
   const pours: SceneIngredient[][] = [];
@@ -107,7 +99,7 @@ export function startReplay(app: RecordingHost, text: string, name: string): voi
   } catch (e) {
     toast(`Cannot replay ${name}: ${(e as Error).message}`, 6000);
     rec.free();
-    app.resetRice();
+    app.world.resetRice();
     return;
   }
   app.stepping.replay = { recording: rec, k: 0, steps: rec.stepCount(1 / SIM_DT), name, tool, pours };
