@@ -212,6 +212,26 @@ mod tests {
         assert!((back - Vec3::new(1.0, 0.0, 0.0)).length() < 1e-12);
     }
 
+    /// `q` and `−q` are one rotation: halfway from the identity to a 40° turn about an oblique
+    /// axis written with its sign flipped is the 20° turn (the shorter arc, 2 × 20° = 40°), not a
+    /// turn the long way round, and every component of the flipped end counts.
+    #[test]
+    fn nlerp_takes_the_shorter_arc_when_the_end_is_written_negated() {
+        let axis = Vec3::new(1.0, -2.0, 0.5) * (1.0 / Vec3::new(1.0, -2.0, 0.5).length());
+        let far = Quat::from_axis_angle(axis, 40f64.to_radians());
+        let negated = Quat {
+            x: -far.x,
+            y: -far.y,
+            z: -far.z,
+            w: -far.w,
+        };
+        let half = Quat::IDENTITY.nlerp(negated, 0.5);
+        let want = Quat::from_axis_angle(axis, 20f64.to_radians());
+        let v = Vec3::new(0.3, 0.4, -0.8);
+        let (got, expected) = (half.rotate(v), want.rotate(v));
+        assert!((got - expected).length() < 1e-12, "{got:?} vs {expected:?}");
+    }
+
     #[test]
     fn rotation_vector_round_trips() {
         let axis = Vec3::new(1.0, 2.0, -0.5) * (1.0 / Vec3::new(1.0, 2.0, -0.5).length());
