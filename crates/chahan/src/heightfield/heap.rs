@@ -321,7 +321,6 @@ impl Fields {
             return;
         }
         let n = start_m.len();
-        let count = self.count();
         let mut pass = core::mem::take(&mut self.pass);
         pass.tally(moves, n);
         let PassScratch {
@@ -341,12 +340,17 @@ impl Fields {
             let i = i as usize;
             self.take_top_into(i, start_m[i], out_m[i], &mut leaving[i]);
         }
+        // All MAX_FIELDS lanes, not `count`: a fixed-width loop the compiler unrolls and
+        // vectorises. The lanes past `count` carry whatever `leaving` holds there (finite:
+        // zeros, or a cleared store's old values) into `arriving`, where nothing reads them
+        // (`put_top` takes `count` lanes) and the reset below clears them; the fields' own
+        // lanes get the same operations in the same order, so the same bits.
         for &(from, to, m) in moves {
             let (from, to) = (from as usize, to as usize);
             let share = m / out_m[from];
             let (l, a) = (&leaving[from], &mut arriving[to]);
-            for (a, l) in a[..count].iter_mut().zip(&l[..count]) {
-                *a += l * share;
+            for f in 0..MAX_FIELDS {
+                a[f] += l[f] * share;
             }
         }
         for &i in &receivers {
