@@ -240,3 +240,25 @@ impl HeatParams {
         convection_w_m2_k / (self.air_density_kg_m3 * self.air_specific_heat_j_kg_k)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The slope the evaporation's linearisation uses is the derivative of the log of the
+    /// saturated vapour density it linearises: against a central difference of
+    /// `ln saturated_vapour_kg_m3` from the freezing point to a pan's 200 °C.
+    #[test]
+    fn saturated_vapour_log_slope_is_the_derivative_of_the_log_density() {
+        let h = 1e-4;
+        for t in [0.0, 20.0, 60.0, 100.0, 150.0, 200.0] {
+            let ln = |t: f64| libm::log(HeatParams::saturated_vapour_kg_m3(t));
+            let numeric = (ln(t + h) - ln(t - h)) / (2.0 * h);
+            let slope = HeatParams::saturated_vapour_log_slope_per_k(t);
+            assert!(
+                (slope / numeric - 1.0).abs() < 1e-7,
+                "{t} °C: slope {slope}, central difference {numeric}"
+            );
+        }
+    }
+}
