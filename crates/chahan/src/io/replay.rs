@@ -177,16 +177,18 @@ mod tests {
     use crate::simulation::SimConfig;
 
     /// Crossings spread evenly over ±10° of a rim of radius 0.1 m (and across the ±180°
-    /// seam, where the unwrapping matters): the middle 90 % cover 18° of arc.
+    /// seam, where the unwrapping matters: the angles as `add` gives them, in (−180°, 180°],
+    /// about a mean on either side of the seam): the middle 90 % cover 18° of arc.
     #[test]
     fn rim_spread_is_the_arc_of_the_middle_ninety_percent() {
         let r = 0.1;
         let perimeter = 2.0 * core::f64::consts::PI * r;
-        for centre_deg in [0.0, 180.0] {
+        for centre_deg in [0.0, 175.0, 185.0] {
             let mut rim = RimSpread::default();
             for k in 0..=2000 {
                 let deg: f64 = centre_deg - 10.0 + 20.0 * k as f64 / 2000.0;
-                rim.crossings.push((deg.to_radians(), 1e-6));
+                let (s, c) = libm::sincos(deg.to_radians());
+                rim.crossings.push((libm::atan2(s, c), 1e-6));
             }
             let arc = 18f64.to_radians() * r;
             let got = rim.spread_m(perimeter);
