@@ -59,6 +59,23 @@ fn a_tool_that_does_not_move_pushes_the_rice_outwards_from_under_its_centre() {
         (gz - zc).abs() < q,
         "the pushed rice's centroid ({gx}, {gz}) is off the bowl's plane z = {zc}"
     );
+    // Outwards every way (the bowl is round): the pushed rice lies about as far from the
+    // bowl's centre along z as along x (within a fifth; 15.9 and 17.3 mm here, on a square
+    // lattice). Pushed along x alone it lies more than twice as far along x.
+    let (mut sxx, mut szz) = (0.0, 0.0);
+    for i in 0..body.lattice.len() {
+        let d = body.height_m[i] - before[i];
+        if d > 0.0 {
+            sxx += d * (body.lattice.x[i] - xc).powi(2);
+            szz += d * (body.lattice.z[i] - zc).powi(2);
+        }
+    }
+    assert!(
+        ((szz / sxx).sqrt() - 1.0).abs() < 0.2,
+        "pushed rice spread {:.1} mm along x, {:.1} mm along z",
+        1e3 * (sxx / gained * area).sqrt(),
+        1e3 * (szz / gained * area).sqrt()
+    );
     let v: f64 = body.height_m.iter().sum::<f64>() - before.iter().sum::<f64>();
     assert!(v.abs() * area < 1e-15, "volume changed by {} m³", v * area);
 }
