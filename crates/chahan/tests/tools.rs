@@ -490,6 +490,41 @@ fn scooped_rice_rides_on_the_blade_until_tilted() {
     assert!(worst < 1e-9, "closure {worst:e}");
 }
 
+/// Rice that runs off a blade held inside the pan (below its rim) falls into the pan, not
+/// through it: a scoop is lowered to 5.5 cm over the floor (the rim is at 6.4 cm) and tipped 45°
+/// there; what it sheds (most of it: the rest is held where the tip meets the rice) lands in
+/// the pan within the 1.5 s it is held, none on the counter or the plate, none left hanging
+/// in the air, and the books stay closed.
+#[test]
+fn rice_run_off_a_blade_inside_the_pan_lands_in_the_pan() {
+    let mut sim = scooped_from_the_side(3.7);
+    let carried = sim.volumes().tool_m3;
+    assert!(carried > 20e-6, "only {carried:e} m³ scooped");
+    let mut worst = 0.0f64;
+    let low = |t: f64| 0.126 - 0.071 * common::smoothstep(t / 0.5);
+    run(&mut sim, 0.6, |t| flat_spatula(0.0, low(t), 0.0), |_, _| {});
+    run(
+        &mut sim,
+        2.0,
+        |t| flat_spatula(0.0, 0.055, 45f64.to_radians() * common::smoothstep(t / 0.5)),
+        |s, _| worst = worst.max(closure(s)),
+    );
+    let v = sim.volumes();
+    assert!(
+        v.tool_m3 < 0.5 * carried,
+        "{:e} of {carried:e} m³ still on the tipped blade",
+        v.tool_m3
+    );
+    assert!(
+        v.counter_m3 == 0.0 && v.plate_m3 == 0.0,
+        "rice left the pan: {:e} m³ on the counter, {:e} on the plate",
+        v.counter_m3,
+        v.plate_m3
+    );
+    assert!(v.air_m3 == 0.0, "{:e} m³ still in the air", v.air_m3);
+    assert!(worst < 1e-9, "closure {worst:e}");
+}
+
 /// A flick of the wrist: a blade carrying a scoop is tipped 60° in 0.08 s. The rice runs off
 /// at the avalanche's rate, not all at once: from 10 % to 90 % of it gone takes longer than the
 /// whole heap would take to slide off as one block with Coulomb friction at θ
