@@ -504,6 +504,28 @@ mod tests {
         }
     }
 
+    /// A column lands turned over when its spin has turned its axis past the floor's plane:
+    /// unspun, or spun a little short of a quarter turn, it lands the right way up; spun by half a turn
+    /// (about a horizontal axis, π rad over a 0.25 s flight), or by three eighths, upside down.
+    #[test]
+    fn a_column_lands_turned_over_once_its_spin_has_turned_it_past_the_floor_plane() {
+        let p = pan(0.01);
+        let level = PanPose::new(Vec3::new(0.0, 0.15, 0.0), Quat::IDENTITY);
+        let mut c = column(&level, Vec3::new(0.0, 0.01, 0.0), Vec3::ZERO, 1.0, 0.01, &p);
+        let up = Vec3::Y;
+        let flight = 0.25;
+        assert!(!c.lands_turned_over(1.0 + flight, up), "unspun");
+        for (turns, over) in [(0.24, false), (0.375, true), (0.5, true), (0.2, false)] {
+            let rate = 2.0 * core::f64::consts::PI * turns / flight;
+            c.spin_rad_s = Vec3::new(rate, 0.0, 0.0);
+            assert_eq!(
+                c.lands_turned_over(1.0 + flight, up),
+                over,
+                "spun {turns} of a turn about x"
+            );
+        }
+    }
+
     /// The step from `t0` (pan at `pose0`) to `t1` (pan at `pose1`) under gravity `g`.
     fn step<'a>(
         t0: f64,
