@@ -210,7 +210,8 @@ fn wet_layer_boils_at_100_c_for_its_water_times_latent_heat_over_the_flux() {
 
 #[test]
 fn energy_and_water_books_close_on_every_shipped_recording() {
-    // Burner in + food added − to the room − with the vapour = Δ stored, to 1e-9 every step;
+    // Burner in + food added − to the room − with the vapour = Δ stored, to 1e-9 every step
+    // (the report's figure, and `energy_closure_rel_error`, the one a loop checks, alike);
     // the water left plus the water evaporated is all the food's water (heat is on before the
     // first lay, so every addition brought its own).
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../recordings");
@@ -240,6 +241,12 @@ fn energy_and_water_books_close_on_every_shipped_recording() {
         replay(&mut sim, &rec, 60.0, |sim, _| {
             let r = sim.heat_report().unwrap();
             worst = worst.max(r.energy_closure_rel_error);
+            // The per-step figure loops check is the report's, and a relative error (≥ 0).
+            assert_eq!(
+                sim.energy_closure_rel_error(),
+                Some(r.energy_closure_rel_error)
+            );
+            assert!(r.energy_closure_rel_error >= 0.0);
             let heat = sim.heat().unwrap();
             let all = heat.params.food_water_kg_m3 * sim.volumes().initial_m3;
             let w = sim.field_total(heat.fields.water) + r.water_evaporated_kg;
