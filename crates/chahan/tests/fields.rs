@@ -255,3 +255,30 @@ fn fields_ride_on_the_rice_without_moving_it() {
         assert!(run(false) == run(true), "{name}");
     }
 }
+
+/// The parcels off the heightfields are all the rice in the air: on every step of the shipped
+/// chef's toss, their volumes add up to the air's volume less what waits at the spill boundary
+/// to become a particle (`Volumes::air_m3` counts it, no parcel holds it), and rice does fly.
+#[test]
+fn parcels_in_the_air_are_all_the_rice_in_the_air() {
+    let (_, rec) = shipped()
+        .into_iter()
+        .find(|(n, _)| n == "chef-toss.jsonl")
+        .expect("chef-toss is shipped");
+    let mut sim = Simulation::new(SimConfig::default()).unwrap();
+    let mut most = 0.0f64;
+    replay(&mut sim, &rec, 120.0, |sim, step| {
+        let parcels: f64 = sim.parcels_in_air().iter().map(|p| p.0).sum();
+        let air = sim.volumes().air_m3 - sim.pan().carry_m3();
+        assert!(
+            (parcels - air).abs() <= 1e-12 * sim.volumes().initial_m3,
+            "step {step}: parcels {parcels:e} m³, air {air:e} m³"
+        );
+        most = most.max(parcels);
+    })
+    .unwrap();
+    assert!(
+        most > 50e-6,
+        "at most {most:e} m³ in the air: the toss threw nothing"
+    );
+}
