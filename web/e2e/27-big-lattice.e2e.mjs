@@ -66,7 +66,15 @@ export async function run(ctx) {
   // Every finding is collected (the app before issue 22's item 6 fails several), then reported.
   const fails = [];
   const check = (cond, msg) => cond || fails.push(msg);
-  await page.waitForFunction(() => /offline/.test([...document.querySelectorAll('[data-testid=gui] select option')].map((o) => o.textContent).join('|')), null, { timeout: 30_000, polling: 250 }).catch(() => {});
+  // The judgment settles: a slow step or two while the page loads (a collection, software
+  // rendering on the other core) can mark the small lattice offline until its peak fades (a
+  // half-life of 30 s, sim/realtime.ts), so the labels are read once 100k is offline and ring
+  // n=16 is not, or after 90 s.
+  const settled = () => {
+    const labels = [...(document.querySelector('[data-testid=lattice-select]')?.options ?? [])].map((o) => o.textContent);
+    return labels.length === 8 && /offline/.test(labels[7]) && !/offline/.test(labels[1]);
+  };
+  await page.waitForFunction(settled, null, { timeout: 90_000, polling: 250 }).catch(() => {});
   const big = await optionLabel(page, 'square-100k');
   const small = await optionLabel(page, 'ring-16');
   check(/offline/.test(big) && /slowed/.test(big), `square ≈100k is marked "offline (slowed)": "${big}"`);
